@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.20)
+project(revmesh VERSION 0.1.0 LANGUAGES CXX)
+
+# CTest first: CGAL's config otherwise caches BUILD_TESTING=OFF and ctest runs nothing.
+include(CTest)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(REVMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(REVMESH_BENCH "Build the benchmarks" ON)
+option(REVMESH_LIBFUZZER "Build libFuzzer harnesses (needs clang)" OFF)
+
+# Reproducible floating point: no FMA contraction, no fast-math, no -march=native.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+if(REVMESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CGAL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
+
+add_subdirectory(predicates)
+add_subdirectory(reference)
+add_subdirectory(invariants)
+
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  find_package(rapidcheck REQUIRED)
+  add_subdirectory(tests)
+  add_subdirectory(fuzz)
+endif()
+if(REVMESH_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

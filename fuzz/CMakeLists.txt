@@ -1,0 +1,1 @@
+# RapidCheck properties live here; libFuzzer harnesses are built with REVMESH_LIBFUZZER.

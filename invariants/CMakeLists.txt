@@ -1,0 +1,3 @@
+add_library(revmesh_invariants checker.cpp)
+target_link_libraries(revmesh_invariants PUBLIC revmesh_core)
+set_target_properties(revmesh_invariants PROPERTIES POSITION_INDEPENDENT_CODE ON)

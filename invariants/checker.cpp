@@ -1,0 +1,715 @@
+#include "invariants/checker.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+namespace revmesh {
+
+const char* invariant_name(Invariant i) {
+  switch (i) {
+    case Invariant::I1_material: return "I1";
+    case Invariant::I2_world: return "I2";
+    case Invariant::I3_manifold: return "I3";
+    case Invariant::I4_domain: return "I4";
+    case Invariant::I5_revert: return "I5";
+    case Invariant::data_structure: return "data";
+  }
+  return "?";
+}
+
+// ---- report -------------------------------------------------------------------------
+
+bool CheckReport::has(Invariant inv) const {
+  return std::any_of(violations.begin(), violations.end(),
+                     [&](const Violation& v) { return v.invariant == inv; });
+}
+bool CheckReport::has(const std::string& kind) const { return count(kind) > 0; }
+std::int64_t CheckReport::count(const std::string& kind) const {
+  for (const auto& [k, n] : counts)
+    if (k == kind) return n;
+  return 0;
+}
+void CheckReport::add(Violation v, std::size_t max_examples) {
+  for (auto& [k, n] : counts)
+    if (k == v.kind) {
+      if (static_cast<std::size_t>(n++) < max_examples) violations.push_back(std::move(v));
+      return;
+    }
+  counts.emplace_back(v.kind, 1);
+  violations.push_back(std::move(v));
+}
+void CheckReport::merge(const CheckReport& other, std::size_t max_examples) {
+  for (const auto& [k, n] : other.counts) {
+    std::int64_t kept = 0;
+    for (const auto& v : other.violations)
+      if (v.kind == k) {
+        add(v, max_examples);
+        ++kept;
+      }
+    // Account for the examples the other report counted but did not keep.
+    for (auto& [k2, n2] : counts)
+      if (k2 == k) n2 += n - kept;
+  }
+}
+std::string CheckReport::summary() const {
+  std::ostringstream out;
+  for (const auto& [k, n] : counts) {
+    for (const auto& v : violations)
+      if (v.kind == k) {
+        out << invariant_name(v.invariant) << " " << k << " (" << n << "): " << v.message
+            << "\n";
+        break;
+      }
+  }
+  return out.str();
+}
+
+namespace {
+
+std::string ids_text(const std::vector<std::int64_t>& ids) {
+  std::ostringstream out;
+  for (std::size_t i = 0; i < ids.size(); ++i) out << (i ? " " : "") << ids[i];
+  return out.str();
+}
+
+template <class Array>
+std::vector<std::int64_t> to_ids(const Array& a) {
+  return std::vector<std::int64_t>(a.begin(), a.end());
+}
+
+// Sorts the ids of a simplex-like array and returns the parity of the sorting
+// permutation (0 even, 1 odd): two elements sharing a facet consistently see it with
+// opposite parities.
+template <std::size_t N>
+int sort_with_parity(std::array<VId, N>& a) {
+  int swaps = 0;
+  for (std::size_t i = 1; i < N; ++i)
+    for (std::size_t j = i; j > 0 && a[j - 1] > a[j]; --j) {
+      std::swap(a[j - 1], a[j]);
+      ++swaps;
+    }
+  return swaps & 1;
+}
+
+template <int D>
+bool has_repeated_vertex(const Simplex<D>& s) {
+  for (int i = 0; i <= D; ++i)
+    for (int j = i + 1; j <= D; ++j)
+      if (s[i] == s[j]) return true;
+  return false;
+}
+
+template <int D>
+int orientation_of(const Mesh<D>& m, const Simplex<D>& s, Space sp) {
+  const double* p[D + 1];
+  for (int i = 0; i <= D; ++i) p[i] = m.position(sp, s[i]).data();
+  return pred::orient<D>(p);
+}
+
+// Orientation of the simplex s with its vertex at local index k replaced by point q.
+template <int D>
+int orientation_replacing(const Mesh<D>& m, const Simplex<D>& s, Space sp, int k,
+                          const double* q) {
+  const double* p[D + 1];
+  for (int i = 0; i <= D; ++i) p[i] = (i == k) ? q : m.position(sp, s[i]).data();
+  return pred::orient<D>(p);
+}
+
+void add_orientation_violation(CheckReport& r, std::size_t cap, Space sp, int o, EId e,
+                               const std::vector<std::int64_t>& verts) {
+  Violation v;
+  v.invariant = sp == Space::material ? Invariant::I1_material : Invariant::I2_world;
+  v.kind = std::string(o < 0 ? "inverted_" : "degenerate_") + space_name(sp);
+  v.elements = {e};
+  v.vertices = verts;
+  v.message = "element " + std::to_string(e) + " (vertices " + ids_text(verts) + ") is " +
+              (o < 0 ? "inverted" : "degenerate") + " in " + space_name(sp) + " space";
+  r.add(std::move(v), cap);
+}
+
+}  // namespace
+
+template <int D>
+bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+                  int& winding);
+
+namespace {
+
+// ---- vertex stars -------------------------------------------------------------------
+//
+// The star of v: the elements containing v. It must be connected through facets that
+// contain v. If v is interior (no boundary facet contains v), its star must cover a
+// neighbourhood of v exactly once: the link of v, seen from v, must wind around it
+// exactly once. We count the winding exactly: pick a point p strictly inside one star
+// element, and count, with the sign of each element's orientation, the elements whose
+// cone at v contains the ray from v through p.
+template <int D, class NeighborFn>
+void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions& opt,
+                CheckReport& r) {
+  const auto& star = m.incident(v);
+  if (star.empty()) return;
+  // Connectivity by a walk across facets containing v.
+  std::vector<EId> seen = {star[0]};
+  bool boundary = false;
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const EId e = seen[k];
+    const int lv = m.local_index(e, v);
+    for (int i = 0; i <= D; ++i) {
+      if (i == lv) continue;
+      const EId f = neighbor(e, i);
+      if (f == kNone) {
+        boundary = true;
+        continue;
+      }
+      if (std::find(seen.begin(), seen.end(), f) == seen.end()) seen.push_back(f);
+    }
+  }
+  if (seen.size() != star.size()) {
+    Violation viol;
+    viol.invariant = Invariant::I3_manifold;
+    viol.kind = "star_not_connected";
+    viol.vertices = {v};
+    viol.elements = to_ids(star);
+    viol.message = "the star of vertex " + std::to_string(v) + " (" +
+                   std::to_string(star.size()) + " elements) falls into pieces: only " +
+                   std::to_string(seen.size()) + " reachable through facets";
+    r.add(std::move(viol), opt.max_examples);
+    return;
+  }
+  if (boundary) return;
+  for (Space sp : {Space::world, Space::material}) {
+    if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
+    int winding = 0;
+    if (!star_winding<D>(m, v, star, sp, winding)) continue;  // degenerate: reported as such
+    if (winding != 1) {
+      Violation viol;
+      viol.invariant = Invariant::I3_manifold;
+      viol.kind = std::string("star_not_injective_") + space_name(sp);
+      viol.vertices = {v};
+      viol.elements = to_ids(star);
+      viol.message = "the star of interior vertex " + std::to_string(v) + " covers its " +
+                     space_name(sp) + " neighbourhood " + std::to_string(winding) +
+                     " times instead of once";
+      r.add(std::move(viol), opt.max_examples);
+    }
+  }
+}
+
+}  // namespace
+
+// Winding number of the link of v around v in space sp (see check_star). Returns false
+// if it cannot be decided because a star element is degenerate.
+template <int D>
+bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+                  int& winding) {
+  std::vector<int> sign(star.size());
+  for (std::size_t k = 0; k < star.size(); ++k) {
+    sign[k] = orientation_of(m, m.element(star[k]), sp);
+    if (sign[k] == 0) return false;
+  }
+  // Try the centroids of the star elements in turn until one gives a generic ray.
+  for (std::size_t t = 0; t < star.size(); ++t) {
+    const Simplex<D>& s = m.element(star[t]);
+    Point<D> p{};
+    for (int i = 0; i <= D; ++i)
+      for (int k = 0; k < D; ++k) p[k] += m.position(sp, s[i])[k];
+    for (int k = 0; k < D; ++k) p[k] /= (D + 1);
+    // p must lie strictly inside element t (rounding may push it out of a tiny one).
+    bool inside = true;
+    for (int i = 0; i <= D && inside; ++i)
+      inside = orientation_replacing(m, s, sp, i, p.data()) == sign[t];
+    if (!inside) continue;
+    int count = 0;
+    bool generic = true;
+    for (std::size_t k = 0; k < star.size() && generic; ++k) {
+      const Simplex<D>& q = m.element(star[k]);
+      const int lv = m.local_index(star[k], v);
+      // The ray v->p is in the cone of q at v iff every barycentric coordinate of p for
+      // a vertex other than v has the sign of q's orientation.
+      bool in_cone = true;
+      for (int i = 0; i <= D; ++i) {
+        if (i == lv) continue;
+        const int o = orientation_replacing(m, q, sp, i, p.data());
+        if (o == 0) {
+          generic = false;  // the ray grazes a cone boundary: try another p
+          break;
+        }
+        if (o != sign[k]) in_cone = false;
+      }
+      if (generic && in_cone) count += sign[k];
+    }
+    if (generic) {
+      winding = count;
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+template <int D>
+struct FacetRecord {
+  Facet<D> key;  // sorted ids
+  EId e;
+  std::int8_t i;
+  std::int8_t parity;
+  bool operator<(const FacetRecord& o) const {
+    return key < o.key || (key == o.key && e < o.e);
+  }
+};
+
+template <int D>
+void report_facet_group(CheckReport& r, const CheckOptions& opt, const Facet<D>& key,
+                        const std::vector<EId>& es) {
+  Violation v;
+  v.invariant = Invariant::I3_manifold;
+  v.kind = "facet_in_" + std::to_string(es.size()) + "_elements";
+  v.vertices = to_ids(key);
+  v.elements = std::vector<std::int64_t>(es.begin(), es.end());
+  v.message = std::string(D == 2 ? "edge " : "triangle ") + ids_text(v.vertices) +
+              " lies in " + std::to_string(es.size()) + " elements: " + ids_text(v.elements);
+  r.add(std::move(v), opt.max_examples);
+}
+
+template <int D>
+void report_same_side(CheckReport& r, const CheckOptions& opt, const Facet<D>& key, EId a,
+                      EId b) {
+  Violation v;
+  v.invariant = Invariant::I3_manifold;
+  v.kind = "facet_orientation";
+  v.vertices = to_ids(key);
+  v.elements = {a, b};
+  v.message = "elements " + std::to_string(a) + " and " + std::to_string(b) +
+              " induce the same orientation on their shared facet " + ids_text(v.vertices) +
+              " (they fold over each other)";
+  r.add(std::move(v), opt.max_examples);
+}
+
+// Every ridge of the boundary (a vertex in 2D, an edge in 3D) must lie in exactly two
+// boundary facets, which see it with opposite orientations.
+template <int D>
+void check_boundary_closed(const std::vector<Facet<D>>& boundary_facets,
+                           const CheckOptions& opt, CheckReport& r) {
+  struct Ridge {
+    std::array<VId, D - 1> key;
+    int parity;
+    bool operator<(const Ridge& o) const { return key < o.key; }
+  };
+  std::vector<Ridge> ridges;
+  ridges.reserve(boundary_facets.size() * D);
+  for (const auto& f : boundary_facets)
+    for (int i = 0; i < D; ++i) {
+      // Ridge opposite f[i], oriented like facet() orients facets of elements.
+      Ridge rg;
+      for (int k = 0, j = 0; k < D; ++k)
+        if (k != i) rg.key[j++] = f[k];
+      int parity = (D - 1 - i) & 1;
+      parity ^= sort_with_parity(rg.key);
+      rg.parity = parity;
+      ridges.push_back(rg);
+    }
+  std::sort(ridges.begin(), ridges.end());
+  for (std::size_t a = 0; a < ridges.size();) {
+    std::size_t b = a;
+    while (b < ridges.size() && ridges[b].key == ridges[a].key) ++b;
+    const bool ok = (b - a == 2) && ridges[a].parity != ridges[a + 1].parity;
+    if (!ok) {
+      Violation v;
+      v.invariant = Invariant::I3_manifold;
+      v.kind = "boundary_not_closed";
+      v.vertices = to_ids(ridges[a].key);
+      v.message = std::string("boundary ") + (D == 2 ? "vertex " : "edge ") +
+                  ids_text(v.vertices) + " lies in " + std::to_string(b - a) +
+                  " boundary facets" + (b - a == 2 ? " with equal orientation" : "") +
+                  " instead of two";
+      r.add(std::move(v), opt.max_examples);
+    }
+    a = b;
+  }
+}
+
+}  // namespace
+
+// ---- whole mesh ---------------------------------------------------------------------
+
+template <int D>
+CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
+  CheckReport r;
+  const int n = m.element_slots();
+  std::vector<std::uint8_t> usable(n, 0);  // alive, no repeated vertex
+  for (EId e = 0; e < n; ++e) {
+    if (!m.element_alive(e)) continue;
+    const Simplex<D>& s = m.element(e);
+    if (has_repeated_vertex<D>(s)) {
+      Violation v;
+      v.invariant = Invariant::I3_manifold;
+      v.kind = "repeated_vertex";
+      v.elements = {e};
+      v.vertices = to_ids(s);
+      v.message = "element " + std::to_string(e) + " repeats a vertex: " + ids_text(v.vertices);
+      r.add(std::move(v), opt.max_examples);
+      ++r.world.degenerate;
+      ++r.material.degenerate;
+      continue;
+    }
+    usable[e] = 1;
+    for (Space sp : {Space::world, Space::material}) {
+      if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material))
+        continue;
+      const auto c = m.corners(sp, e);
+      const int o = pred::orient<D>(c.data());
+      auto& counts = sp == Space::world ? r.world : r.material;
+      if (o > 0) {
+        ++counts.positive;
+        continue;
+      }
+      (o < 0 ? counts.negative : counts.degenerate)++;
+      add_orientation_violation(r, opt.max_examples, sp, o, e, to_ids(s));
+    }
+  }
+  if (!opt.manifold) return r;
+
+  // Facets: sort all (sorted key, element) records; groups of one are boundary, of two
+  // interior (opposite parities required), of three or more a violation.
+  std::vector<FacetRecord<D>> recs;
+  recs.reserve(static_cast<std::size_t>(m.num_elements()) * (D + 1));
+  for (EId e = 0; e < n; ++e) {
+    if (!usable[e]) continue;
+    for (int i = 0; i <= D; ++i) {
+      FacetRecord<D> fr{m.facet(e, i), e, static_cast<std::int8_t>(i), 0};
+      fr.parity = static_cast<std::int8_t>(sort_with_parity(fr.key));
+      recs.push_back(fr);
+    }
+  }
+  std::sort(recs.begin(), recs.end());
+  std::vector<EId> adj(static_cast<std::size_t>(n) * (D + 1), kNone);
+  std::vector<Facet<D>> boundary;
+  for (std::size_t a = 0; a < recs.size();) {
+    std::size_t b = a;
+    while (b < recs.size() && recs[b].key == recs[a].key) ++b;
+    if (b - a == 1) {
+      boundary.push_back(m.facet(recs[a].e, recs[a].i));
+    } else if (b - a == 2) {
+      const auto &x = recs[a], &y = recs[a + 1];
+      if (x.parity == y.parity) report_same_side<D>(r, opt, x.key, x.e, y.e);
+      adj[static_cast<std::size_t>(x.e) * (D + 1) + x.i] = y.e;
+      adj[static_cast<std::size_t>(y.e) * (D + 1) + y.i] = x.e;
+    } else {
+      std::vector<EId> es;
+      for (std::size_t k = a; k < b; ++k) es.push_back(recs[k].e);
+      report_facet_group<D>(r, opt, recs[a].key, es);
+    }
+    a = b;
+  }
+  recs.clear();
+  recs.shrink_to_fit();
+  // The mesh's own adjacency must agree with the facets (delaunator-style involution).
+  for (EId e = 0; e < n; ++e) {
+    if (!usable[e]) continue;
+    for (int i = 0; i <= D; ++i)
+      if (m.neighbor(e, i) != adj[static_cast<std::size_t>(e) * (D + 1) + i]) {
+        Violation v;
+        v.invariant = Invariant::data_structure;
+        v.kind = "adjacency";
+        v.elements = {e};
+        v.message = "stored neighbour " + std::to_string(m.neighbor(e, i)) + " of element " +
+                    std::to_string(e) + " across facet " + std::to_string(i) +
+                    " disagrees with the facets (" +
+                    std::to_string(adj[static_cast<std::size_t>(e) * (D + 1) + i]) + ")";
+        r.add(std::move(v), opt.max_examples);
+      }
+  }
+  check_boundary_closed<D>(boundary, opt, r);
+  auto neighbor = [&](EId e, int i) { return adj[static_cast<std::size_t>(e) * (D + 1) + i]; };
+  for (VId v = 0; v < m.vertex_slots(); ++v) {
+    if (!m.vertex_alive(v)) continue;
+    bool all_usable = true;
+    for (EId e : m.incident(v)) all_usable = all_usable && usable[e];
+    if (all_usable) check_star<D>(m, v, neighbor, opt, r);
+  }
+  return r;
+}
+
+// ---- local --------------------------------------------------------------------------
+
+template <int D>
+CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
+                        const CheckOptions& opt) {
+  CheckReport r;
+  std::vector<EId> es;
+  for (EId e : elements)
+    if (m.element_alive(e)) es.push_back(e);
+  std::sort(es.begin(), es.end());
+  es.erase(std::unique(es.begin(), es.end()), es.end());
+  std::vector<VId> verts;
+  for (EId e : es) {
+    const Simplex<D>& s = m.element(e);
+    if (has_repeated_vertex<D>(s)) {
+      Violation v{Invariant::I3_manifold, "repeated_vertex", {e}, to_ids(s),
+                  "element " + std::to_string(e) + " repeats a vertex"};
+      r.add(std::move(v), opt.max_examples);
+      continue;
+    }
+    for (VId w : s) verts.push_back(w);
+    for (Space sp : {Space::world, Space::material}) {
+      if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material))
+        continue;
+      const int o = orientation_of(m, s, sp);
+      if (o <= 0) add_orientation_violation(r, opt.max_examples, sp, o, e, to_ids(s));
+    }
+    if (!opt.manifold) continue;
+    // Facets of e: the elements containing each one, from the incidence lists.
+    for (int i = 0; i <= D; ++i) {
+      const Facet<D> f = m.facet(e, i);
+      const auto holders = m.elements_containing(f.data(), D);
+      if (std::find(holders.begin(), holders.end(), e) == holders.end()) {
+        Violation v{Invariant::data_structure, "incidence", {e}, to_ids(s),
+                    "element " + std::to_string(e) + " is missing from its vertices' incidence"};
+        r.add(std::move(v), opt.max_examples);
+        continue;
+      }
+      if (holders.size() > 2) {
+        report_facet_group<D>(r, opt, f, holders);
+        continue;
+      }
+      const EId other = holders.size() == 2 ? (holders[0] == e ? holders[1] : holders[0]) : kNone;
+      if (m.neighbor(e, i) != other) {
+        Violation v{Invariant::data_structure, "adjacency", {e, other}, to_ids(f),
+                    "stored neighbour of element " + std::to_string(e) + " across facet " +
+                        std::to_string(i) + " is " + std::to_string(m.neighbor(e, i)) +
+                        ", the facet's other element is " + std::to_string(other)};
+        r.add(std::move(v), opt.max_examples);
+      }
+      if (other != kNone) {
+        // Opposite orientation: the other element's facet must be f reversed.
+        const int j = m.local_opposite(other, f);
+        auto g = m.facet(other, j);
+        auto fk = f;
+        if (sort_with_parity(fk) == sort_with_parity(g))
+          report_same_side<D>(r, opt, fk, e, other);
+      }
+    }
+  }
+  if (!opt.manifold) return r;
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  // Boundary closedness around the touched vertices: the boundary facets of their stars.
+  std::vector<Facet<D>> boundary;
+  std::set<Facet<D>> seen;
+  for (VId v : verts)
+    for (EId e : m.incident(v))
+      for (int i = 0; i <= D; ++i) {
+        if (m.neighbor(e, i) != kNone || i == m.local_index(e, v)) continue;
+        Facet<D> f = m.facet(e, i), key = f;
+        std::sort(key.begin(), key.end());
+        if (seen.insert(key).second) boundary.push_back(f);
+      }
+  // Only ridges through a touched vertex are complete in this partial list: every
+  // boundary facet holding such a ridge lies in that vertex's star.
+  CheckReport closed;
+  check_boundary_closed<D>(boundary, opt, closed);
+  for (const auto& v : closed.violations) {
+    bool touches = false;
+    for (auto id : v.vertices)
+      touches = touches || std::binary_search(verts.begin(), verts.end(), static_cast<VId>(id));
+    if (touches) r.add(v, opt.max_examples);
+  }
+  auto neighbor = [&](EId e, int i) { return m.neighbor(e, i); };
+  for (VId v : verts) check_star<D>(m, v, neighbor, opt, r);
+  return r;
+}
+
+// ---- one operation ------------------------------------------------------------------
+
+namespace {
+
+// Oriented facets appearing once in a set of simplices (the region's boundary), as
+// (sorted key, parity) pairs.
+template <int D>
+std::vector<std::pair<Facet<D>, int>> region_boundary(const std::vector<Simplex<D>>& ss) {
+  std::vector<std::pair<Facet<D>, int>> all;
+  for (const auto& s : ss)
+    for (int i = 0; i <= D; ++i) {
+      Facet<D> f;
+      for (int k = 0, j = 0; k <= D; ++k)
+        if (k != i) f[j++] = s[k];
+      int parity = (D - i) & 1;
+      parity ^= sort_with_parity(f);
+      all.emplace_back(f, parity);
+    }
+  std::sort(all.begin(), all.end());
+  std::vector<std::pair<Facet<D>, int>> out;
+  for (std::size_t a = 0; a < all.size();) {
+    std::size_t b = a;
+    while (b < all.size() && all[b].first == all[a].first) ++b;
+    if (b - a == 1) out.push_back(all[a]);
+    a = b;
+  }
+  return out;
+}
+
+// True iff all points lie on one line (2D) or plane (3D), decided exactly.
+template <int D>
+bool exactly_flat(const std::vector<const double*>& pts) {
+  if (pts.size() <= static_cast<std::size_t>(D)) return true;
+  if constexpr (D == 2) {
+    // Find two distinct points, then every point must be collinear with them.
+    std::size_t j = 1;
+    while (j < pts.size() && pts[j][0] == pts[0][0] && pts[j][1] == pts[0][1]) ++j;
+    if (j == pts.size()) return true;
+    for (const double* p : pts)
+      if (pred::orient2d(pts[0], pts[j], p) != 0) return false;
+    return true;
+  } else {
+    for (std::size_t j = 1; j < pts.size(); ++j)
+      for (std::size_t k = j + 1; k < pts.size(); ++k) {
+        // pts[0], pts[j], pts[k] not collinear: a plane. All points must lie on it.
+        const double* a = pts[0];
+        const double* b = pts[j];
+        const double* c = pts[k];
+        const bool collinear = [&] {
+          const double xy[3][2] = {{a[0], a[1]}, {b[0], b[1]}, {c[0], c[1]}};
+          const double yz[3][2] = {{a[1], a[2]}, {b[1], b[2]}, {c[1], c[2]}};
+          const double xz[3][2] = {{a[0], a[2]}, {b[0], b[2]}, {c[0], c[2]}};
+          return pred::orient2d(xy[0], xy[1], xy[2]) == 0 &&
+                 pred::orient2d(yz[0], yz[1], yz[2]) == 0 &&
+                 pred::orient2d(xz[0], xz[1], xz[2]) == 0;
+        }();
+        if (collinear) continue;
+        for (const double* p : pts)
+          if (pred::orient3d(a, b, c, p) != 0) return false;
+        return true;
+      }
+    return true;
+  }
+}
+
+}  // namespace
+
+template <int D>
+CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt) {
+  CheckReport r;
+  // The region after: added elements and the stars of moved vertices.
+  std::vector<EId> after_ids;
+  std::vector<std::uint8_t> is_added;
+  for (const auto& s : fp.added) {
+    const EId e = m.find_element(s);
+    if (e == kNone) {
+      Violation v{Invariant::data_structure, "missing_element", {}, to_ids(s),
+                  "added element " + ids_text(to_ids(s)) + " is not in the mesh"};
+      r.add(std::move(v), opt.max_examples);
+      continue;
+    }
+    after_ids.push_back(e);
+  }
+  const std::size_t n_added = after_ids.size();
+  std::vector<Simplex<D>> survivors;
+  for (VId v : fp.moved)
+    for (EId e : m.incident(v))
+      if (std::find(after_ids.begin(), after_ids.end(), e) == after_ids.end()) {
+        after_ids.push_back(e);
+        survivors.push_back(m.element(e));
+      }
+  is_added.assign(after_ids.size(), 0);
+  std::fill(is_added.begin(), is_added.begin() + n_added, 1);
+
+  auto before_corners = [&](const Simplex<D>& s, Space sp) {
+    std::array<const double*, D + 1> p;
+    for (int i = 0; i <= D; ++i) p[i] = fp.position_before(m, sp, s[i]).data();
+    return p;
+  };
+  // I1 / I2 on the region after.
+  for (std::size_t k = 0; k < after_ids.size(); ++k) {
+    const EId e = after_ids[k];
+    const Simplex<D>& s = m.element(e);
+    const int om = orientation_of(m, s, Space::material);
+    if (om <= 0) add_orientation_violation(r, opt.max_examples, Space::material, om, e, to_ids(s));
+    const int ow = orientation_of(m, s, Space::world);
+    if (ow > 0) continue;
+    // A changed (not new) element may stay non-positive only if it was so before.
+    if (!is_added[k] && pred::orient<D>(before_corners(s, Space::world).data()) <= 0) continue;
+    add_orientation_violation(r, opt.max_examples, Space::world, ow, e, to_ids(s));
+  }
+  // I4: exact measure of the region before equals after, in both spaces.
+  for (Space sp : {Space::world, Space::material}) {
+    pred::ExactMeasure before, after;
+    for (const auto& s : fp.removed) before.add_simplex<D>(before_corners(s, sp).data());
+    for (const auto& s : survivors) before.add_simplex<D>(before_corners(s, sp).data());
+    for (EId e : after_ids) after.add_simplex<D>(m.corners(sp, e).data());
+    if (before != after) {
+      Violation v{Invariant::I4_domain, std::string("measure_changed_") + space_name(sp), {}, {},
+                  std::string("the operation changed the exact ") + space_name(sp) +
+                      " measure of its region from " + before.to_string() + " to " +
+                      after.to_string()};
+      r.add(std::move(v), opt.max_examples);
+    }
+  }
+  // I4: boundary vertices never move.
+  for (VId v : fp.moved)
+    if (m.is_boundary_vertex(v)) {
+      Violation viol{Invariant::I4_domain, "boundary_vertex_moved", {}, {v},
+                     "boundary vertex " + std::to_string(v) + " was moved"};
+      r.add(std::move(viol), opt.max_examples);
+    }
+  // I4: the region's boundary is kept, except mesh-boundary facets re-tessellated flat.
+  std::vector<Simplex<D>> after_simplices;
+  for (EId e : after_ids) after_simplices.push_back(m.element(e));
+  std::vector<Simplex<D>> before_simplices = fp.removed;
+  before_simplices.insert(before_simplices.end(), survivors.begin(), survivors.end());
+  auto rb = region_boundary<D>(before_simplices);
+  auto ab = region_boundary<D>(after_simplices);
+  std::vector<std::pair<Facet<D>, int>> only_before, only_after;
+  std::set_difference(rb.begin(), rb.end(), ab.begin(), ab.end(),
+                      std::back_inserter(only_before));
+  std::set_difference(ab.begin(), ab.end(), rb.begin(), rb.end(), std::back_inserter(only_after));
+  std::vector<const double*> flat_world, flat_material;
+  auto leftover_problem = [&](const Facet<D>& key, bool was_before) {
+    // Such a facet must be on the mesh boundary: no element outside the region holds it.
+    const auto holders = m.elements_containing(key.data(), D);
+    const std::size_t expected = was_before ? 0 : 1;
+    if (holders.size() != expected) {
+      Violation v{Invariant::I4_domain, "region_boundary_changed", {}, to_ids(key),
+                  std::string("facet ") + ids_text(to_ids(key)) +
+                      (was_before ? " bounded the region before but is not covered after"
+                                  : " bounds the new elements but is not on the mesh boundary")};
+      r.add(std::move(v), opt.max_examples);
+    }
+    for (VId w : key) {
+      flat_world.push_back(fp.position_before(m, Space::world, w).data());
+      flat_material.push_back(fp.position_before(m, Space::material, w).data());
+    }
+  };
+  for (const auto& [key, parity] : only_before) leftover_problem(key, true);
+  for (const auto& [key, parity] : only_after) leftover_problem(key, false);
+  if (!exactly_flat<D>(flat_world) || !exactly_flat<D>(flat_material)) {
+    Violation v{Invariant::I4_domain, "boundary_changed", {}, {},
+                "boundary facets were re-tessellated but not within one exact line / plane"};
+    r.add(std::move(v), opt.max_examples);
+  }
+  r.merge(check_local(m, after_ids, opt), opt.max_examples);
+  return r;
+}
+
+template <int D>
+pred::ExactMeasure total_measure(const Mesh<D>& m, Space s) {
+  pred::ExactMeasure sum;
+  for (EId e = 0; e < m.element_slots(); ++e)
+    if (m.element_alive(e)) sum.add_simplex<D>(m.corners(s, e).data());
+  return sum;
+}
+
+#define REVMESH_INSTANTIATE(D)                                                              \
+  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);                  \
+  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&,              \
+                                      const CheckOptions&);                                 \
+  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&,              \
+                                          const CheckOptions&);                             \
+  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                      \
+  template bool star_winding<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, int&);
+REVMESH_INSTANTIATE(2)
+REVMESH_INSTANTIATE(3)
+
+}  // namespace revmesh

@@ -1,0 +1,91 @@
+// The invariant checker (SPEC section 3): I1 material validity, I2 world validity,
+// I3 manifoldness, I4 domain preservation. It stands apart from the operations: it only
+// reads a mesh (or a footprint of changes) and reports every violation with ids.
+//
+// Every yes/no that depends on a sign uses the exact predicates. Nothing is assumed
+// about where the mesh came from: it works on meshes read from any tool.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "predicates/predicates.hpp"
+#include "reference/footprint.hpp"
+#include "reference/mesh.hpp"
+
+namespace revmesh {
+
+enum class Invariant {
+  I1_material,     // every element positively oriented in material space
+  I2_world,        // every element positively oriented in world space
+  I3_manifold,     // facets, boundary, vertex stars
+  I4_domain,       // exact measure and boundary preserved by an operation
+  I5_revert,       // undo restores bit-for-bit (checked by the journal's users)
+  data_structure,  // the mesh's own adjacency / incidence disagree with its elements
+};
+const char* invariant_name(Invariant i);
+
+struct Violation {
+  Invariant invariant;
+  std::string kind;  // e.g. "inverted", "degenerate", "facet_in_3_elements"
+  std::vector<std::int64_t> elements;
+  std::vector<std::int64_t> vertices;
+  std::string message;
+};
+
+struct OrientationCounts {
+  std::int64_t positive = 0, negative = 0, degenerate = 0;
+};
+
+struct CheckOptions {
+  bool world = true;     // check I2 (and I3's star injectivity) in world space
+  bool material = true;  // check I1 (and star injectivity) in material space
+  bool manifold = true;  // check I3
+  std::size_t max_examples = 20;  // violations kept per kind (all are counted)
+};
+
+class CheckReport {
+ public:
+  std::vector<Violation> violations;  // at most max_examples per kind
+  std::vector<std::pair<std::string, std::int64_t>> counts;  // kind -> total, first-seen order
+  OrientationCounts world, material;
+  bool ok() const { return violations.empty(); }
+  bool has(Invariant inv) const;
+  bool has(const std::string& kind) const;
+  std::int64_t count(const std::string& kind) const;
+  void add(Violation v, std::size_t max_examples);
+  void merge(const CheckReport& other, std::size_t max_examples);
+  // One line per violation kind: "I3 facet_in_3_elements (2): facet 3 5 7 lies in ..."
+  std::string summary() const;
+};
+
+// Whole-mesh check.
+template <int D>
+CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt = {});
+
+// Check of a neighbourhood: the given elements, and the stars of their vertices.
+template <int D>
+CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
+                        const CheckOptions& opt = {});
+
+// Check of one operation, given its footprint on the mesh as it is now (after):
+// new and changed elements positive (I1 always; I2 for new elements, and no changed
+// element newly non-positive), exact measure of the changed region equal before and
+// after in both spaces, boundary vertices not moved, boundary facets re-tessellated
+// only within one exact line / plane (I4), and a local I3 check around the change.
+template <int D>
+CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp,
+                            const CheckOptions& opt = {});
+
+// Winding number of the link of v around v in space sp, computed exactly: false if a
+// star element is degenerate there. 1 for a locally injective interior vertex.
+template <int D>
+bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+                  int& winding);
+
+// Exact sum of the signed measures of all elements in one space.
+template <int D>
+pred::ExactMeasure total_measure(const Mesh<D>& m, Space s);
+
+}  // namespace revmesh

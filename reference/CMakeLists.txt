@@ -1,0 +1,20 @@
+# Core: mesh with two spaces, quality, mesh files, starting meshes.
+add_library(revmesh_core
+  io.cpp io_vtu.cpp io_msh.cpp io_medit.cpp io_tetgen.cpp
+  quality.cpp generate.cpp)
+target_include_directories(revmesh_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/revmesh>)
+target_link_libraries(revmesh_core PUBLIC revmesh_predicates Eigen3::Eigen PRIVATE ZLIB::ZLIB)
+set_target_properties(revmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The revmesh command.
+add_executable(revmesh cli.cpp cmd_check.cpp cmd_generate.cpp)
+target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+
+# The remesher: journal-driven operations, passes, deformations, the run driver.
+add_library(revmesh_remesh remesher.cpp passes.cpp op_flip.cpp op_contract.cpp op_insert.cpp
+  op_smooth.cpp deform.cpp trace.cpp run.cpp)
+target_link_libraries(revmesh_remesh PUBLIC revmesh_invariants revmesh_core PRIVATE nlohmann_json::nlohmann_json)
+set_target_properties(revmesh_remesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(revmesh PRIVATE revmesh_remesh)

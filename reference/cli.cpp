@@ -1,0 +1,87 @@
+// The revmesh command: parses the command line (CLI11) and dispatches to a subcommand.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "reference/commands.hpp"
+#include "reference/run.hpp"
+
+namespace revmesh {
+void print_error(const std::string& message) {
+  std::cerr << "revmesh: error: " << message << "\n";
+}
+}  // namespace revmesh
+
+int main(int argc, char** argv) {
+  using namespace revmesh;
+  CLI::App app{"revmesh: verified local remeshing of triangle and tetrahedral meshes"};
+  app.require_subcommand(1);
+
+  CheckArgs check;
+  auto* c = app.add_subcommand("check", "validate a mesh against invariants I1-I3");
+  c->add_option("mesh", check.mesh, "mesh file (.vtu .msh .mesh .node .ele)")->required();
+  c->add_option("--rest", check.rest, "rest (material) mesh with the same connectivity");
+  c->add_flag("--json", check.json, "machine-readable report");
+  c->add_option("--metric", check.metric, "quality measure for the statistics")
+      ->check(CLI::IsMember({"quality", "dirichlet"}));
+  c->add_option("--examples", check.max_examples, "offending ids kept per violation kind");
+
+  GenerateArgs gen;
+  auto* g = app.add_subcommand("generate", "write a structured starting mesh");
+  g->add_option("shape", gen.shape, "rect (triangles) or box (tetrahedra)")
+      ->required()
+      ->check(CLI::IsMember({"rect", "box"}));
+  g->add_option("--size", gen.size, "extent X,Y or X,Y,Z (default 2,1 / 1,1,3)")
+      ->delimiter(',');
+  g->add_option("--h", gen.h, "edge length of the grid (default 0.2 / 0.25)");
+  g->add_flag("--uniform-diagonals", gen.uniform_diagonals,
+              "rect: cut every square along the same diagonal");
+  g->add_option("-o,--out", gen.out, "output file (.vtu .msh .mesh)")->required();
+  g->add_option("--msh-version", gen.msh_version, "2.2 or 4.1")
+      ->check(CLI::IsMember({"2.2", "4.1"}));
+  g->add_option("--vtu-encoding", gen.vtu_encoding, "ascii, base64 or base64-zlib")
+      ->check(CLI::IsMember({"ascii", "base64", "base64-zlib"}));
+
+  RunOptions run;
+  auto* r = app.add_subcommand("run", "deform a mesh step by step and remesh after each step");
+  r->add_option("--mesh", run.mesh, "input mesh (default: the thesis's rectangle, 2x1, h 0.2)");
+  r->add_option("--deform", run.deform, "stretch | compress | twist | bend | keyframes:FILE");
+  r->add_option("--amount", run.amount,
+                "factor (stretch 1.5, compress 0.66) or angle in degrees (twist 180, bend 90)");
+  r->add_option("--steps", run.steps, "number of deformation steps (default 100)");
+  r->add_option("--move", run.move, "vertices the deformation drives (default: boundary in 2D, "
+                "all in 3D)")
+      ->check(CLI::IsMember({"all", "boundary"}));
+  r->add_option("--metric", run.metric, "quality (2D default) or dirichlet (3D default)")
+      ->check(CLI::IsMember({"quality", "dirichlet"}));
+  r->add_option("--dirichlet-reference", run.dirichlet_reference, "regular (default) or rest")
+      ->check(CLI::IsMember({"regular", "rest"}));
+  r->add_option("--tet-harmonic", run.tet_harmonic,
+                "inverse-square (Stellar, default) or plain (the thesis's code)")
+      ->check(CLI::IsMember({"inverse-square", "plain"}));
+  r->add_option("--threshold", run.threshold, "q_min (default 0.5) or d_max (default 45)");
+  r->add_option("--iterations", run.iterations, "N of Algorithm 9 (default 3)")
+      ->check(CLI::Range(1, 1000));
+  r->add_option("--verify", run.verify, "off | local (default) | full")
+      ->check(CLI::IsMember({"off", "local", "full"}));
+  r->add_flag("--no-control-mesh", run.no_control_mesh,
+              "do not require material validity (thesis 5.2.4)");
+  r->add_flag("--undo", run.undo, "undo everything at the end and compare with the input");
+  r->add_option("--trace", run.trace, "write every operation as JSON Lines (SPEC section 8)");
+  r->add_option("--seed", run.seed, "recorded in summary.json; the passes draw no random numbers");
+  r->add_option("--frames", run.frames, "all (default), none, or every K-th step");
+  r->add_option("--out", run.out, "output directory (default out/run)");
+  r->add_flag("--quiet", run.quiet, "no progress lines");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    print_error(e.what());
+    return kExitUsage;
+  }
+  if (c->parsed()) return cmd_check(check);
+  if (g->parsed()) return cmd_generate(gen);
+  if (r->parsed()) return cmd_run(run);
+  return kExitUsage;
+}

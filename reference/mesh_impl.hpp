@@ -1,0 +1,352 @@
+// Implementation of Mesh<D> (included by mesh.hpp).
+#pragma once
+
+#include <cstring>
+#include <sstream>
+
+namespace revmesh {
+
+namespace detail {
+template <int D>
+bool contains_all(const Simplex<D>& s, const VId* vs, int n) {
+  for (int k = 0; k < n; ++k)
+    if (std::find(s.begin(), s.end(), vs[k]) == s.end()) return false;
+  return true;
+}
+inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+}  // namespace detail
+
+template <int D>
+Mesh<D> Mesh<D>::from_soup(std::vector<Point<D>> world, std::vector<Point<D>> material,
+                           std::vector<Simplex<D>> elements) {
+  if (material.size() != world.size())
+    throw std::invalid_argument("world and material must have as many vertices");
+  Mesh m;
+  const std::size_t nv = world.size();
+  m.world_ = std::move(world);
+  m.material_ = std::move(material);
+  m.vertex_alive_.assign(nv, 1);
+  m.elements_ = std::move(elements);
+  m.incident_.resize(nv);
+  // Incidence: pushing in id order keeps every list sorted. Count first to allocate once.
+  std::vector<std::int32_t> count(nv, 0);
+  for (const auto& s : m.elements_)
+    for (int i = 0; i < kVerts; ++i) ++count[s[i]];
+  for (std::size_t v = 0; v < nv; ++v) m.incident_[v].reserve(count[v]);
+  for (EId e = 0; e < m.element_slots(); ++e) {
+    const auto& s = m.elements_[e];
+    for (int i = 0; i < kVerts; ++i) {
+      auto& list = m.incident_[s[i]];
+      if (list.empty() || list.back() != e) list.push_back(e);  // repeated vertex: once
+    }
+  }
+  m.adjacency_.assign(m.elements_.size(), {});
+  for (auto& a : m.adjacency_) a.fill(kNone);
+  for (EId e = 0; e < m.element_slots(); ++e)
+    for (int i = 0; i < kVerts; ++i) {
+      // Find the elements sharing this facet; link only when there is exactly one.
+      const Facet<D> f = m.facet(e, i);
+      EId other = kNone;
+      int found = 0;
+      for (EId g : m.incident_[f[0]]) {
+        if (g == e || !detail::contains_all<D>(m.elements_[g], f.data(), D)) continue;
+        other = g;
+        ++found;
+      }
+      m.adjacency_[e][i] = (found == 1) ? other : kNone;
+    }
+  return m;
+}
+
+template <int D>
+Facet<D> Mesh<D>::facet(EId e, int i) const {
+  const auto& s = elements_[e];
+  Facet<D> f;
+  for (int k = 0, j = 0; k < kVerts; ++k)
+    if (k != i) f[j++] = s[k];
+  // Moving vertex i to the end takes D-i transpositions; fix the parity with one swap.
+  if ((D - i) % 2 == 1) std::swap(f[0], f[1]);
+  return f;
+}
+
+template <int D>
+bool Mesh<D>::is_boundary_vertex(VId v) const {
+  for (EId e : incident_[v]) {
+    const int li = local_index(e, v);
+    for (int i = 0; i < kVerts; ++i)
+      if (i != li && adjacency_[e][i] == kNone) return true;
+  }
+  return false;
+}
+
+template <int D>
+std::vector<EId> Mesh<D>::elements_containing(const VId* vs, int n) const {
+  std::vector<EId> out;
+  if (n <= 0 || !vertex_alive(vs[0])) return out;
+  for (EId e : incident_[vs[0]])
+    if (detail::contains_all<D>(elements_[e], vs + 1, n - 1)) out.push_back(e);
+  return out;
+}
+
+template <int D>
+std::vector<VId> Mesh<D>::vertex_neighbors(VId v) const {
+  std::vector<VId> out;
+  for (EId e : incident_[v])
+    for (VId w : elements_[e])
+      if (w != v) out.push_back(w);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+template <int D>
+EId Mesh<D>::find_element(const Simplex<D>& s) const {
+  if (!vertex_alive(s[0])) return kNone;
+  for (EId e : incident_[s[0]]) {
+    if (detail::contains_all<D>(elements_[e], s.data(), kVerts)) return e;
+  }
+  return kNone;
+}
+
+// ---- linking ------------------------------------------------------------------------
+
+template <int D>
+void Mesh<D>::link(EId e) {
+  const auto& s = elements_[e];
+  for (int i = 0; i < kVerts; ++i) {
+    auto& list = incident_[s[i]];
+    auto it = std::lower_bound(list.begin(), list.end(), e);
+    if (it == list.end() || *it != e) list.insert(it, e);
+  }
+  // Re-derive the adjacency of each facet of e from scratch: the facet's elements.
+  for (int i = 0; i < kVerts; ++i) {
+    const Facet<D> f = facet(e, i);
+    EId others[3];
+    int found = 0;
+    for (EId g : incident_[f[0]]) {
+      if (g == e || !detail::contains_all<D>(elements_[g], f.data(), D)) continue;
+      if (found < 3) others[found] = g;
+      ++found;
+    }
+    if (found == 1) {
+      adjacency_[e][i] = others[0];
+      adjacency_[others[0]][local_opposite(others[0], f)] = e;
+    } else {
+      adjacency_[e][i] = kNone;
+      // A third element on a facet: nobody on it has a neighbour.
+      for (int k = 0; k < std::min(found, 3); ++k)
+        adjacency_[others[k]][local_opposite(others[k], f)] = kNone;
+    }
+  }
+}
+
+template <int D>
+void Mesh<D>::unlink(EId e) {
+  const auto s = elements_[e];
+  for (int i = 0; i < kVerts; ++i) {
+    auto& list = incident_[s[i]];
+    auto it = std::lower_bound(list.begin(), list.end(), e);
+    if (it != list.end() && *it == e) list.erase(it);
+  }
+  for (int i = 0; i < kVerts; ++i) {
+    const Facet<D> f = facet(e, i);
+    adjacency_[e][i] = kNone;
+    // The facet's remaining elements: two of them become neighbours again (this only
+    // happens in broken inputs with three elements on one facet).
+    EId others[3];
+    int found = 0;
+    for (EId g : incident_[f[0]]) {
+      if (!detail::contains_all<D>(elements_[g], f.data(), D)) continue;
+      if (found < 3) others[found] = g;
+      ++found;
+    }
+    if (found == 2) {
+      adjacency_[others[0]][local_opposite(others[0], f)] = others[1];
+      adjacency_[others[1]][local_opposite(others[1], f)] = others[0];
+    } else if (found == 1) {
+      adjacency_[others[0]][local_opposite(others[0], f)] = kNone;
+    }
+  }
+}
+
+template <int D>
+int Mesh<D>::local_opposite(EId e, const Facet<D>& f) const {
+  for (int i = 0; i < kVerts; ++i)
+    if (std::find(f.begin(), f.end(), elements_[e][i]) == f.end()) return i;
+  return 0;  // unreachable for an element that contains the facet
+}
+
+// ---- primitive mutators -------------------------------------------------------------
+
+template <int D>
+EId Mesh<D>::add_element(const Simplex<D>& s) {
+  EId e;
+  bool appended = free_elements_.empty();
+  if (appended) {
+    e = element_slots();
+    elements_.push_back(s);
+    adjacency_.push_back({});
+    adjacency_.back().fill(kNone);
+  } else {
+    e = free_elements_.back();
+    free_elements_.pop_back();
+    elements_[e] = s;
+  }
+  link(e);
+  journal_.push(RecordKind::add_element, e, appended);
+  return e;
+}
+
+template <int D>
+void Mesh<D>::remove_element(EId e) {
+  double ids[kVerts];
+  for (int i = 0; i < kVerts; ++i) ids[i] = elements_[e][i];
+  journal_.push(RecordKind::remove_element, e, ids, kVerts);
+  unlink(e);
+  elements_[e].fill(kNone);
+  free_elements_.push_back(e);
+}
+
+template <int D>
+VId Mesh<D>::add_vertex(const Point<D>& w, const Point<D>& m) {
+  VId v;
+  bool appended = free_vertices_.empty();
+  if (appended) {
+    v = vertex_slots();
+    world_.push_back(w);
+    material_.push_back(m);
+    vertex_alive_.push_back(1);
+    incident_.emplace_back();
+  } else {
+    v = free_vertices_.back();
+    free_vertices_.pop_back();
+    world_[v] = w;
+    material_[v] = m;
+    vertex_alive_[v] = 1;
+  }
+  journal_.push(RecordKind::add_vertex, v, appended);
+  return v;
+}
+
+template <int D>
+void Mesh<D>::remove_vertex(VId v) {
+  if (!incident_[v].empty()) throw std::logic_error("remove_vertex: vertex still in use");
+  double data[2 * D];
+  for (int k = 0; k < D; ++k) data[k] = world_[v][k], data[D + k] = material_[v][k];
+  journal_.push(RecordKind::remove_vertex, v, data, 2 * D);
+  // A free slot always holds zeros, so that reusing and undoing leaves no trace.
+  world_[v].fill(0.0);
+  material_[v].fill(0.0);
+  vertex_alive_[v] = 0;
+  free_vertices_.push_back(v);
+}
+
+template <int D>
+void Mesh<D>::set_world(VId v, const Point<D>& p) {
+  journal_.push(RecordKind::set_world, v, world_[v].data(), D);
+  world_[v] = p;
+}
+
+template <int D>
+void Mesh<D>::set_material(VId v, const Point<D>& p) {
+  journal_.push(RecordKind::set_material, v, material_[v].data(), D);
+  material_[v] = p;
+}
+
+// ---- undo ---------------------------------------------------------------------------
+
+template <int D>
+void Mesh<D>::undo_to(std::size_t mark) {
+  while (journal_.size() > mark) {
+    const Record r = journal_[journal_.size() - 1];
+    const double* data = journal_.payload(r);
+    switch (r.kind) {
+      case RecordKind::add_element:
+        unlink(r.id);
+        elements_[r.id].fill(kNone);
+        if (r.appended) {
+          elements_.pop_back();
+          adjacency_.pop_back();
+        } else {
+          free_elements_.push_back(r.id);
+        }
+        break;
+      case RecordKind::remove_element: {
+        // LIFO: the slot freed by this removal is on top of the free list.
+        free_elements_.pop_back();
+        for (int i = 0; i < kVerts; ++i) elements_[r.id][i] = static_cast<VId>(data[i]);
+        link(r.id);
+        break;
+      }
+      case RecordKind::add_vertex:
+        if (r.appended) {
+          world_.pop_back();
+          material_.pop_back();
+          vertex_alive_.pop_back();
+          incident_.pop_back();
+        } else {
+          world_[r.id].fill(0.0);
+          material_[r.id].fill(0.0);
+          vertex_alive_[r.id] = 0;
+          free_vertices_.push_back(r.id);
+        }
+        break;
+      case RecordKind::remove_vertex:
+        free_vertices_.pop_back();
+        for (int k = 0; k < D; ++k) world_[r.id][k] = data[k], material_[r.id][k] = data[D + k];
+        vertex_alive_[r.id] = 1;
+        break;
+      case RecordKind::set_world:
+        for (int k = 0; k < D; ++k) world_[r.id][k] = data[k];
+        break;
+      case RecordKind::set_material:
+        for (int k = 0; k < D; ++k) material_[r.id][k] = data[k];
+        break;
+    }
+    journal_.pop();
+  }
+}
+
+// ---- snapshot comparison ------------------------------------------------------------
+
+template <int D>
+std::string Mesh<D>::first_difference(const Mesh& o) const {
+  std::ostringstream out;
+  auto points_differ = [](const std::vector<Point<D>>& a, const std::vector<Point<D>>& b,
+                          const char* what, std::ostringstream& os) {
+    if (a.size() != b.size()) {
+      os << what << " count " << a.size() << " vs " << b.size();
+      return true;
+    }
+    for (std::size_t v = 0; v < a.size(); ++v)
+      for (int k = 0; k < D; ++k)
+        if (!detail::same_bits(a[v][k], b[v][k])) {
+          os << what << " of vertex " << v << " differs in coordinate " << k;
+          return true;
+        }
+    return false;
+  };
+  if (points_differ(world_, o.world_, "world position", out)) return out.str();
+  if (points_differ(material_, o.material_, "material position", out)) return out.str();
+  if (vertex_alive_ != o.vertex_alive_) return "vertex liveness differs";
+  if (elements_ != o.elements_) {
+    if (elements_.size() != o.elements_.size()) return "element slot count differs";
+    for (std::size_t e = 0; e < elements_.size(); ++e)
+      if (elements_[e] != o.elements_[e]) {
+        out << "element " << e << " differs";
+        return out.str();
+      }
+  }
+  if (adjacency_ != o.adjacency_) return "adjacency differs";
+  if (incident_ != o.incident_) return "vertex incidence differs";
+  if (free_vertices_ != o.free_vertices_) return "vertex free list differs";
+  if (free_elements_ != o.free_elements_) return "element free list differs";
+  return "";
+}
+
+template <int D>
+bool Mesh<D>::identical(const Mesh& o) const {
+  return first_difference(o).empty();
+}
+
+}  // namespace revmesh

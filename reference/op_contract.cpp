@@ -1,0 +1,89 @@
+// Edge contraction (2D), as a half-edge collapse: vertex `gone` is merged into vertex
+// `keep`, which stays where it is in both spaces; then `keep` is smoothed.
+//
+//      x-----x                x-----x
+//      |\   /|                |\   /|
+//      | keep|       ==>      | keep|      the triangles on keep-gone disappear,
+//      |/ | \|                |/   \|      the others of gone's star are re-attached
+//      x--gone-x              x------x     to keep
+//
+// Precondition: keep-gone is an edge. If `gone` is on the boundary, keep-gone must be a
+//   boundary edge and gone must lie exactly on the straight line through its two
+//   boundary neighbours in both spaces (the boundary as a point set is unchanged). The
+//   link condition holds: the only common neighbours of keep and gone are the apexes of
+//   the triangles on the edge (else the collapse would glue the mesh onto itself).
+//   Every re-attached triangle must be positive (judged by attempt()).
+// Postcondition: gone and the triangles on the edge are removed; same region.
+// Inverse: a vertex split (undone through the journal).
+#include <algorithm>
+
+#include "predicates/predicates.hpp"
+#include "reference/remesher.hpp"
+
+namespace revmesh {
+
+namespace {
+// The other ends of the boundary edges at a boundary vertex v.
+std::vector<VId> boundary_neighbours(const Mesh<2>& m, VId v) {
+  std::vector<VId> out;
+  for (EId e : m.incident(v)) {
+    const int lv = m.local_index(e, v);
+    for (int i = 0; i < 3; ++i) {
+      if (i == lv || m.neighbor(e, i) != kNone) continue;
+      // Facet opposite i holds v and one other vertex.
+      for (VId w : m.facet(e, i))
+        if (w != v) out.push_back(w);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+}  // namespace
+
+template <>
+Reason Remesher<2>::can_contract_edge(VId keep, VId gone) const {
+  if (keep == gone || !m_.vertex_alive(keep) || !m_.vertex_alive(gone))
+    return Reason::no_such_edge;
+  const auto ring = m_.elements_around_edge(keep, gone);
+  if (ring.empty()) return Reason::no_such_edge;
+  if (m_.is_boundary_vertex(gone)) {
+    if (ring.size() != 1) return Reason::boundary_vertex;
+    const auto nb = boundary_neighbours(m_, gone);
+    if (nb.size() != 2) return Reason::boundary_vertex;
+    for (Space s : {Space::world, Space::material})
+      if (pred::orient2d(m_.position(s, nb[0]).data(), m_.position(s, gone).data(),
+                         m_.position(s, nb[1]).data()) != 0)
+        return Reason::boundary_not_straight;
+  }
+  // Link condition: common neighbours of keep and gone = apexes of the ring.
+  const auto nk = m_.vertex_neighbors(keep);
+  const auto ng = m_.vertex_neighbors(gone);
+  std::vector<VId> common;
+  std::set_intersection(nk.begin(), nk.end(), ng.begin(), ng.end(), std::back_inserter(common));
+  if (common.size() != ring.size()) return Reason::link_condition;
+  return Reason::ok;
+}
+
+template <>
+Reason Remesher<2>::contract_edge(VId keep, VId gone) {
+  return attempt("contraction", [&] {
+    const Reason why = can_contract_edge(keep, gone);
+    if (why != Reason::ok) return why;
+    const std::vector<EId> star = m_.incident(gone);  // copy: the list changes below
+    std::vector<Simplex<2>> reattached;
+    for (EId e : star) {
+      Simplex<2> s = m_.element(e);
+      m_.remove_element(e);
+      if (std::find(s.begin(), s.end(), keep) != s.end()) continue;  // on the edge
+      std::replace(s.begin(), s.end(), gone, keep);
+      reattached.push_back(s);
+    }
+    for (const auto& s : reattached) m_.add_element(s);
+    m_.remove_vertex(gone);
+    // Smoothing the kept vertex is part of the contraction; it is kept only if it helps.
+    if (!m_.is_boundary_vertex(keep)) smooth_vertex(keep);
+    return Reason::ok;
+  });
+}
+
+}  // namespace revmesh

@@ -1,0 +1,207 @@
+// The accept-or-roll-back rule (attempt / judge) and the bookkeeping shared by all
+// operations. The passes are in passes.cpp, the operations in op_*.cpp.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "predicates/predicates.hpp"
+#include "reference/footprint.hpp"
+#include "reference/remesher.hpp"
+
+namespace revmesh {
+
+const char* reason_name(Reason r) {
+  switch (r) {
+    case Reason::ok: return "ok";
+    case Reason::no_such_edge: return "no_such_edge";
+    case Reason::boundary_edge: return "boundary_edge";
+    case Reason::boundary_vertex: return "boundary_vertex";
+    case Reason::boundary_not_straight: return "boundary_not_straight";
+    case Reason::link_condition: return "link_condition";
+    case Reason::not_convex: return "not_convex";
+    case Reason::inverted_material: return "inverted_material";
+    case Reason::inverted_world: return "inverted_world";
+    case Reason::outside_star: return "outside_star";
+    case Reason::degenerate: return "degenerate";
+    case Reason::ring_too_large: return "ring_too_large";
+    case Reason::no_improvement: return "no_improvement";
+  }
+  return "?";
+}
+
+std::int64_t RemeshStats::applied() const {
+  std::int64_t n = 0;
+  for (const auto& [k, c] : ops) n += c.applied;
+  return n;
+}
+std::int64_t RemeshStats::rejected() const {
+  std::int64_t n = 0;
+  for (const auto& [k, c] : ops) n += c.rejected;
+  return n;
+}
+
+template <int D>
+double Remesher<D>::worst_goodness(const std::vector<EId>& A) const {
+  double worst = std::numeric_limits<double>::infinity();
+  for (EId e : A)
+    if (m_.element_alive(e)) worst = std::min(worst, measure_.goodness(m_, e));
+  return worst;
+}
+
+template <int D>
+bool Remesher<D>::is_bad_goodness(double g) const {
+  // goodness is q (bad below the threshold) or -E (bad above the threshold).
+  return measure_.is_energy() ? !(-g <= cfg_.threshold) : g < cfg_.threshold;
+}
+
+template <int D>
+void Remesher<D>::note(const char* op, Reason r) {
+  auto& c = stats_.ops[op];
+  if (r == Reason::ok) {
+    ++c.applied;
+  } else {
+    ++c.rejected;
+    ++c.reasons[reason_name(r)];
+  }
+}
+
+template <int D>
+void Remesher<D>::in_pass(const char* pass, Reason r) {
+  auto& c = stats_.passes[pass];
+  r == Reason::ok ? ++c.applied : ++c.rejected;
+}
+
+template <int D>
+Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutate) {
+  const std::size_t begin = m_.mark();
+  Transaction<Mesh<D>> tx(m_);
+  ++depth_;
+  Reason r;
+  try {
+    r = mutate();
+  } catch (...) {
+    --depth_;
+    throw;
+  }
+  --depth_;
+  if (r == Reason::ok) r = judge(begin);
+  note(op, r);
+  if (r != Reason::ok) return r;  // the transaction rolls back
+  if (cfg_.verify != VerifyMode::off) {
+    const CheckReport rep = cfg_.verify == VerifyMode::full
+                                ? check_mesh(m_, CheckOptions{true, true, true, 5})
+                                : check_operation(m_, footprint_since(m_, begin));
+    // In full mode world elements left inverted by the deformation are not this
+    // operation's fault; only what it could have caused counts.
+    CheckReport relevant;
+    for (const auto& v : rep.violations) {
+      if (cfg_.verify == VerifyMode::full && v.invariant == Invariant::I2_world) continue;
+      if (cfg_.verify == VerifyMode::full && v.kind == "star_not_injective_world") continue;
+      if (!cfg_.control_mesh &&
+          (v.invariant == Invariant::I1_material || v.kind == "star_not_injective_material"))
+        continue;
+      relevant.add(v, 5);
+    }
+    if (!relevant.ok())
+      throw InvariantViolation(std::string("operation ") + op + " broke an invariant:\n" +
+                                   relevant.summary(),
+                               relevant);
+  }
+  tx.commit();
+  if (depth_ == 0 && observer_) observer_(op, begin);
+  return Reason::ok;
+}
+
+// The acceptance rule, from the footprint of [begin, now) alone.
+template <int D>
+Reason Remesher<D>::judge(std::size_t begin) {
+  const Footprint<D> fp = footprint_since(m_, begin);
+  std::vector<EId> after;
+  for (const auto& s : fp.added) after.push_back(m_.find_element(s));
+  const std::size_t n_added = after.size();
+  for (VId v : fp.moved)
+    for (EId e : m_.incident(v))
+      if (std::find(after.begin(), after.end(), e) == after.end()) after.push_back(e);
+  auto before_value = [&](const Simplex<D>& s) {
+    const double* w[D + 1];
+    const double* mat[D + 1];
+    for (int i = 0; i <= D; ++i) {
+      w[i] = fp.position_before(m_, Space::world, s[i]).data();
+      mat[i] = fp.position_before(m_, Space::material, s[i]).data();
+    }
+    return measure_.goodness_of(measure_.value_of(w, mat));
+  };
+  double worst_before = std::numeric_limits<double>::infinity();
+  for (const auto& s : fp.removed) worst_before = std::min(worst_before, before_value(s));
+  double worst_after = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < after.size(); ++k) {
+    const EId e = after[k];
+    if (e == kNone) return Reason::degenerate;
+    const Simplex<D>& s = m_.element(e);
+    if (k >= n_added) worst_before = std::min(worst_before, before_value(s));
+    if (cfg_.control_mesh && pred::orient<D>(m_.corners(Space::material, e).data()) <= 0)
+      return Reason::inverted_material;
+    if (pred::orient<D>(m_.corners(Space::world, e).data()) <= 0) {
+      // A changed element may stay non-positive only if it already was.
+      if (k < n_added) return Reason::inverted_world;
+      const double* w[D + 1];
+      for (int i = 0; i <= D; ++i) w[i] = fp.position_before(m_, Space::world, s[i]).data();
+      if (pred::orient<D>(w) > 0) return Reason::inverted_world;
+    }
+    worst_after = std::min(worst_after, measure_.goodness(m_, e));
+  }
+  if (!(worst_after > worst_before)) return Reason::no_improvement;
+  last_touched_ = after;
+  return Reason::ok;
+}
+
+template <int D>
+bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates,
+                                       const Point<D>& world, Point<D>& material) const {
+  for (EId e : candidates) {
+    const auto w = m_.corners(Space::world, e);
+    const int o = pred::orient<D>(w.data());
+    if (o <= 0) continue;
+    // p is in e iff replacing any corner by p keeps the orientation non-negative.
+    bool inside = true;
+    for (int i = 0; i <= D && inside; ++i) {
+      auto q = w;
+      q[i] = world.data();
+      inside = pred::orient<D>(q.data()) >= 0;
+    }
+    if (!inside) continue;
+    // Barycentric coordinates as ratios of signed measures (doubles: the result is
+    // rounded, and the rounded doubles are then *the* material position).
+    double total = 0, lambda[D + 1];
+    for (int i = 0; i <= D; ++i) {
+      auto q = w;
+      q[i] = world.data();
+      if constexpr (D == 2)
+        lambda[i] = pred::orient2d_double(q[0], q[1], q[2]);
+      else
+        lambda[i] = pred::orient3d_double(q[0], q[1], q[2], q[3]);
+      total += lambda[i];
+    }
+    if (!(total > 0)) continue;
+    material.fill(0.0);
+    for (int i = 0; i <= D; ++i)
+      for (int k = 0; k < D; ++k)
+        material[k] += (lambda[i] / total) * m_.material(m_.element(e)[i])[k];
+    return true;
+  }
+  return false;
+}
+
+
+
+// The passes (passes.cpp) instantiate the class; these are the members defined here.
+template double Remesher<2>::worst_goodness(const std::vector<EId>&) const;
+template bool Remesher<2>::is_bad_goodness(double) const;
+template void Remesher<2>::note(const char*, Reason);
+template void Remesher<2>::in_pass(const char*, Reason);
+template Reason Remesher<2>::attempt(const char*, const std::function<Reason()>&);
+template Reason Remesher<2>::judge(std::size_t);
+template bool Remesher<2>::interpolate_material(const std::vector<EId>&, const Point<2>&,
+                                                Point<2>&) const;
+
+}  // namespace revmesh

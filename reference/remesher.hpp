@@ -1,0 +1,162 @@
+// The remesher: local operations, the accept-or-roll-back rule, and the passes of the
+// thesis's Algorithms 1-9.
+//
+// Every operation is one small unit in its own file (op_*.cpp): a const query
+// can_<op>() that says why not (a typed Reason), and the operation itself, which mutates
+// the mesh only through the journaled primitives inside attempt(). attempt() then judges
+// the change from its footprint alone:
+//   - every new or changed element is positive in material space (the control mesh),
+//   - every new element is positive in world space, and no changed element becomes
+//     non-positive (inverted elements left by a deformation may only disappear),
+//   - the worst world goodness of the changed region strictly improves;
+// otherwise the transaction rolls back. Nobody writes inverse code.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "invariants/checker.hpp"
+#include "reference/mesh.hpp"
+#include "reference/quality.hpp"
+
+namespace revmesh {
+
+enum class VerifyMode { off, local, full };
+
+// Why an operation was not applied.
+enum class Reason {
+  ok,
+  no_such_edge,        // the edge / element does not exist
+  boundary_edge,       // a flip of an edge with only one element
+  boundary_vertex,     // a boundary vertex may not move or disappear here
+  boundary_not_straight,  // contraction along a boundary that is not exactly straight
+  link_condition,      // contraction would glue the mesh onto itself
+  not_convex,          // the new elements would not all be positive (world)
+  inverted_material,   // a new or changed element is not positive in material space
+  inverted_world,      // a new element is not positive in world space
+  outside_star,        // a smoothing target outside the vertex's star
+  degenerate,          // the construction degenerates (e.g. empty cavity)
+  ring_too_large,      // edge removal of a ring larger than the configured maximum
+  no_improvement,      // valid, but the worst world goodness did not strictly improve
+};
+const char* reason_name(Reason r);
+
+struct RemeshConfig {
+  double threshold = 0.5;     // q_min for quality, d_max for energy
+  int iterations = 3;         // N of Algorithm 9
+  bool control_mesh = true;   // require material validity (off: thesis 5.2.4)
+  VerifyMode verify = VerifyMode::local;
+  int max_ring = 7;           // edge removal: largest ring tried
+  int max_topological_rounds = 8;  // bound on "while TopologicalPass changes the mesh"
+};
+
+// Counters of one kind of operation or pass.
+struct Counter {
+  std::int64_t applied = 0, rejected = 0;
+  std::map<std::string, std::int64_t> reasons;  // rejected, by reason
+};
+
+struct RemeshStats {
+  std::map<std::string, Counter> ops;     // by operation name
+  std::map<std::string, Counter> passes;  // by pass name: applied = ops kept in the pass
+  std::int64_t applied() const;
+  std::int64_t rejected() const;
+};
+
+// An invariant violated inside revmesh: a bug (exit code 3).
+class InvariantViolation : public std::runtime_error {
+ public:
+  InvariantViolation(const std::string& what, CheckReport r)
+      : std::runtime_error(what), report(std::move(r)) {}
+  CheckReport report;
+};
+
+template <int D>
+class Remesher {
+ public:
+  // Called after each committed top-level operation with its name and the journal mark
+  // at its start (the footprint of [begin, now) is the operation).
+  using Observer = std::function<void(const char* op, std::size_t begin)>;
+
+  Remesher(Mesh<D>& m, Measure<D> measure, RemeshConfig cfg, Observer observer = {})
+      : m_(m), measure_(measure), cfg_(cfg), observer_(std::move(observer)) {}
+
+  // Algorithm 1: improve every bad element, worst first. Returns the number of bad
+  // elements found at the start.
+  std::size_t remesh_step();
+  // Algorithm 9.
+  void improve_element(EId t);
+
+  // ---- passes (each returns the surviving elements of A and the new ones) ----------
+  bool topological_pass(std::vector<EId>& A);
+  void contraction_pass(std::vector<EId>& A);
+  void insertion_pass(std::vector<EId>& A);
+  void smoothing_pass(std::vector<EId>& A);
+
+  // ---- 2D operations (op_*.cpp) -------------------------------------------------------
+  Reason can_flip_edge(VId a, VId b) const;
+  Reason flip_edge(VId a, VId b);
+  Reason can_contract_edge(VId keep, VId gone) const;
+  Reason contract_edge(VId keep, VId gone);
+  Reason insert_vertex(EId t);
+  Reason can_smooth_vertex(VId v) const;
+  Reason smooth_vertex(VId v);
+
+  // ---- shared helpers -----------------------------------------------------------------
+  // World goodness of the worst alive element of A (+inf if none).
+  double worst_goodness(const std::vector<EId>& A) const;
+  bool is_bad_goodness(double g) const;
+  const RemeshStats& stats() const { return stats_; }
+  const Measure<D>& measure() const { return measure_; }
+  const RemeshConfig& config() const { return cfg_; }
+  // Elements created or changed by the last committed operation.
+  const std::vector<EId>& last_touched() const { return last_touched_; }
+
+  // Runs mutate() in a transaction; keeps the change only if mutate() returns ok and
+  // the footprint passes the acceptance rule (and the verification). Public for tests.
+  Reason attempt(const char* op, const std::function<Reason()>& mutate);
+
+  // Material position of a world point, by barycentric interpolation through the
+  // element of `candidates` that contains it in world space (exact containment test).
+  // Returns false if no candidate contains it.
+  bool interpolate_material(const std::vector<EId>& candidates, const Point<D>& world,
+                            Point<D>& material) const;
+
+ private:
+  Reason judge(std::size_t begin);
+  void note(const char* op, Reason r);
+  void in_pass(const char* pass, Reason r);
+  void merge_touched(std::vector<EId>& A) const;
+
+  Mesh<D>& m_;
+  Measure<D> measure_;
+  RemeshConfig cfg_;
+  Observer observer_;
+  RemeshStats stats_;
+  int depth_ = 0;
+  std::vector<EId> last_touched_;
+};
+
+}  // namespace revmesh
+
+namespace revmesh {
+// The 2D operations are specializations (op_*.cpp); the 3D ones come with the 3D issue.
+template <>
+Reason Remesher<2>::can_flip_edge(VId a, VId b) const;
+template <>
+Reason Remesher<2>::flip_edge(VId a, VId b);
+template <>
+Reason Remesher<2>::can_contract_edge(VId keep, VId gone) const;
+template <>
+Reason Remesher<2>::contract_edge(VId keep, VId gone);
+template <>
+Reason Remesher<2>::insert_vertex(EId t);
+template <>
+Reason Remesher<2>::can_smooth_vertex(VId v) const;
+template <>
+Reason Remesher<2>::smooth_vertex(VId v);
+}  // namespace revmesh

@@ -1,0 +1,396 @@
+#include "reference/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "invariants/checker.hpp"
+#include "reference/commands.hpp"
+#include "reference/convert.hpp"
+#include "reference/deform.hpp"
+#include "reference/generate.hpp"
+#include "reference/io.hpp"
+#include "reference/remesher.hpp"
+#include "reference/trace.hpp"
+
+namespace revmesh {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Thrown for bad usage or input discovered after parsing (exit 2).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct PhaseStats {
+  double worst = 0, mean = 0;
+  std::int64_t elements = 0, vertices = 0, inverted = 0;
+};
+
+template <int D>
+PhaseStats phase_stats(const Mesh<D>& m, const Measure<D>& measure) {
+  PhaseStats st;
+  double worst_goodness = std::numeric_limits<double>::infinity(), sum = 0;
+  std::int64_t finite = 0;
+  for (EId e = 0; e < m.element_slots(); ++e) {
+    if (!m.element_alive(e)) continue;
+    ++st.elements;
+    const double v = measure.value(m, e);
+    if (measure.goodness_of(v) < worst_goodness) worst_goodness = measure.goodness_of(v), st.worst = v;
+    if (std::isfinite(v)) sum += v, ++finite;
+    if (pred::orient<D>(m.corners(Space::world, e).data()) <= 0) ++st.inverted;
+  }
+  st.vertices = m.num_vertices();
+  st.mean = finite ? sum / finite : 0.0;
+  return st;
+}
+
+nlohmann::ordered_json counter_json(const Counter& c) {
+  nlohmann::ordered_json j;
+  j["applied"] = c.applied;
+  j["rejected"] = c.rejected;
+  j["rejected_by_reason"] = c.reasons;
+  return j;
+}
+
+std::string number(double x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return io::format_double(x);
+}
+
+template <int D>
+class Driver {
+ public:
+  Driver(const RunOptions& o, io::RawMesh raw)
+      : o_(o),
+        input_(to_mesh<D>(raw)),
+        m_(input_),
+        measure_(measure_config()),
+        remesher_(m_, measure_, remesh_config(),
+                  [this](const char* op, std::size_t begin) { on_commit(op, begin); }),
+        phi_(o.deform, amount(), input_) {}
+
+  RunOutcome run();
+
+ private:
+  MeasureConfig measure_config() const {
+    MeasureConfig c;
+    c.metric = o_.metric == "dirichlet" ? Metric::dirichlet : Metric::quality;
+    c.reference = o_.dirichlet_reference == "rest" ? DirichletReference::rest
+                                                   : DirichletReference::regular;
+    c.harmonic = o_.tet_harmonic == "plain" ? TetHarmonic::plain : TetHarmonic::inverse_square;
+    return c;
+  }
+  RemeshConfig remesh_config() const {
+    RemeshConfig c;
+    c.threshold = *o_.threshold;
+    c.iterations = o_.iterations;
+    c.control_mesh = !o_.no_control_mesh;
+    c.verify = o_.verify == "off" ? VerifyMode::off
+               : o_.verify == "full" ? VerifyMode::full
+                                     : VerifyMode::local;
+    return c;
+  }
+  double amount() const { return *o_.amount; }
+
+  void on_commit(const char* op, std::size_t begin) {
+    if (!o_.trace.empty()) trace_ << trace_line<D>(op, footprint_since(m_, begin), m_) << "\n";
+  }
+  void deform_step(int k);
+  bool check_step(int k, bool& injective);
+  void stats_row(int k, const char* phase, const PhaseStats& st, std::int64_t applied,
+                 std::int64_t rejected, double seconds);
+  void write_frame(int k);
+  void write_outputs(const RunOutcome& out, double wall);
+  bool frame_wanted(int k) const;
+
+  RunOptions o_;
+  Mesh<D> input_;
+  Mesh<D> m_;
+  Measure<D> measure_;
+  Remesher<D> remesher_;
+  Deformation<D> phi_;
+  pred::ExactMeasure material_measure_;
+  std::ostringstream trace_, stats_;
+  std::vector<std::pair<int, std::string>> frames_;
+  PhaseStats initial_, final_;
+  std::int64_t steps_done_ = 0;
+  std::string error_;
+};
+
+template <int D>
+void Driver<D>::deform_step(int k) {
+  const double t = static_cast<double>(k) / o_.steps;
+  const std::size_t begin = m_.mark();
+  const bool boundary_only = o_.move == "boundary";
+  for (VId v = 0; v < m_.vertex_slots(); ++v) {
+    if (!m_.vertex_alive(v) || m_.incident(v).empty()) continue;
+    if (boundary_only && !m_.is_boundary_vertex(v)) continue;
+    const Point<D> w = phi_.of_vertex(v, m_.material(v), t);
+    if (w != m_.world(v)) m_.set_world(v, w);
+  }
+  if (!o_.trace.empty() && m_.mark() > begin)
+    trace_ << trace_line<D>("deform", footprint_since(m_, begin), m_) << "\n";
+}
+
+// Whole-mesh check after a step. Returns false on a revmesh bug (with error_ set);
+// `injective` tells whether the world mesh is valid (I2).
+template <int D>
+bool Driver<D>::check_step(int k, bool& injective) {
+  const CheckReport r = check_mesh(m_);
+  injective = true;
+  CheckReport bugs;
+  for (const auto& v : r.violations) {
+    const bool world_validity =
+        v.invariant == Invariant::I2_world || v.kind == "star_not_injective_world";
+    const bool material_validity =
+        v.invariant == Invariant::I1_material || v.kind == "star_not_injective_material";
+    if (world_validity) {
+      injective = false;
+    } else if (!(material_validity && o_.no_control_mesh)) {
+      bugs.add(v, 5);
+    }
+  }
+  if (o_.no_control_mesh == false && total_measure(m_, Space::material) != material_measure_) {
+    bugs.add({Invariant::I4_domain, "material_measure_changed", {}, {},
+              "the exact material measure of the mesh changed"},
+             5);
+  }
+  if (!bugs.ok()) {
+    error_ = "after step " + std::to_string(k) + ": invariant violated:\n" + bugs.summary();
+    return false;
+  }
+  return true;
+}
+
+template <int D>
+void Driver<D>::stats_row(int k, const char* phase, const PhaseStats& st, std::int64_t applied,
+                          std::int64_t rejected, double seconds) {
+  char secs[32];
+  std::snprintf(secs, sizeof secs, "%.6f", seconds);
+  stats_ << k << "," << phase << "," << number(st.worst) << "," << number(st.mean) << ","
+         << st.elements << "," << st.vertices << "," << st.inverted << "," << applied << ","
+         << rejected << "," << secs << "\n";
+}
+
+template <int D>
+bool Driver<D>::frame_wanted(int k) const {
+  if (o_.frames == "none") return false;
+  if (o_.frames == "all") return true;
+  const int every = std::stoi(o_.frames);
+  return k % every == 0 || k == o_.steps;
+}
+
+template <int D>
+void Driver<D>::write_frame(int k) {
+  io::RawMesh raw = to_raw(m_, true);
+  for (EId e = 0; e < m_.element_slots(); ++e)
+    if (m_.element_alive(e)) raw.cell_quality.push_back(measure_.value(m_, e));
+  char name[64];
+  std::snprintf(name, sizeof name, "frames/step_%05d.vtu", k);
+  io::write_mesh(o_.out + "/" + name, raw);
+  frames_.emplace_back(k, name);
+}
+
+template <int D>
+RunOutcome Driver<D>::run() {
+  const auto t_start = Clock::now();
+  RunOutcome out;
+  CheckOptions copt;
+  const CheckReport input_report = check_mesh(input_, copt);
+  if (!input_report.ok()) {
+    print_error((o_.mesh.empty() ? std::string("built-in mesh") : o_.mesh) +
+                ": input mesh is not valid: " + input_report.summary());
+    out.exit_code = kExitInvalid;
+    return out;
+  }
+  std::filesystem::create_directories(o_.out + "/frames");
+  material_measure_ = total_measure(m_, Space::material);
+  stats_ << "step,phase,worst,mean,elements,vertices,inverted,ops_applied,ops_rejected,seconds\n";
+  initial_ = phase_stats(m_, measure_);
+  if (frame_wanted(0)) write_frame(0);
+  auto last_progress = Clock::now();
+  for (int k = 1; k <= o_.steps; ++k) {
+    auto t0 = Clock::now();
+    deform_step(k);
+    stats_row(k, "deformed", phase_stats(m_, measure_), 0, 0, seconds_since(t0));
+    t0 = Clock::now();
+    const auto applied0 = remesher_.stats().applied(), rejected0 = remesher_.stats().rejected();
+    try {
+      remesher_.remesh_step();
+    } catch (const InvariantViolation& e) {
+      error_ = "step " + std::to_string(k) + ": " + e.what();
+    }
+    bool injective = true;
+    if (error_.empty()) check_step(k, injective);
+    const PhaseStats st = phase_stats(m_, measure_);
+    stats_row(k, "remeshed", st, remesher_.stats().applied() - applied0,
+              remesher_.stats().rejected() - rejected0, seconds_since(t0));
+    if (!error_.empty()) {
+      out.exit_code = kExitBug;
+      break;
+    }
+    if (!injective) ++out.steps_with_inverted;
+    if (frame_wanted(k)) write_frame(k);
+    steps_done_ = k;
+    if (!o_.undo && o_.trace.empty()) m_.clear_journal();  // no history wanted
+    if (!o_.quiet && seconds_since(last_progress) > 1.0) {
+      std::cerr << "step " << k << "/" << o_.steps << ": worst " << number(st.worst) << ", "
+                << st.elements << " elements, " << st.inverted << " inverted, "
+                << remesher_.stats().applied() << " operations kept\n";
+      last_progress = Clock::now();
+    }
+  }
+  final_ = phase_stats(m_, measure_);
+  {
+    io::RawMesh raw = to_raw(m_, true);
+    for (EId e = 0; e < m_.element_slots(); ++e)
+      if (m_.element_alive(e)) raw.cell_quality.push_back(measure_.value(m_, e));
+    io::write_mesh(o_.out + "/final.vtu", raw);
+  }
+  if (o_.undo && out.exit_code != kExitBug) {
+    m_.undo_to(0);
+    out.restored = m_.identical(input_);
+    io::write_mesh(o_.out + "/restored.vtu", to_raw(m_, true));
+    if (o_.no_control_mesh)
+      std::cerr << "revmesh: warning: without the control mesh revmesh cannot guarantee "
+                   "restoration (material space was not kept valid); the journal undo "
+                << (out.restored ? "did" : "did not") << " restore the input bit-for-bit\n";
+    if (!out.restored) {
+      error_ = "undo did not restore the input bit-for-bit: " + m_.first_difference(input_);
+      out.exit_code = kExitBug;
+    }
+  }
+  if (out.exit_code == kExitOk && out.steps_with_inverted > 0) out.exit_code = kExitInverted;
+  write_outputs(out, seconds_since(t_start));
+  if (!error_.empty()) print_error(error_);
+  if (!o_.quiet)
+    std::cerr << "revmesh run: " << steps_done_ << " steps, " << remesher_.stats().applied()
+              << " operations kept, " << remesher_.stats().rejected() << " rejected; worst "
+              << measure_.name() << " " << number(final_.worst)
+              << (o_.undo ? (out.restored ? "; input restored bit-for-bit" : "; NOT restored")
+                          : "")
+              << " -> " << o_.out << "\n";
+  return out;
+}
+
+template <int D>
+void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
+  io::write_file_atomic(o_.out + "/stats.csv", stats_.str());
+  if (!o_.trace.empty()) io::write_file_atomic(o_.trace, trace_.str());
+  // ParaView time series.
+  std::ostringstream pvd;
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+      << "  <Collection>\n";
+  for (const auto& [k, name] : frames_)
+    pvd << "    <DataSet timestep=\"" << k << "\" part=\"0\" file=\"" << name << "\"/>\n";
+  pvd << "  </Collection>\n</VTKFile>\n";
+  io::write_file_atomic(o_.out + "/run.pvd", pvd.str());
+
+  nlohmann::ordered_json j;
+  j["input"] = o_.mesh.empty() ? "built-in rectangle" : o_.mesh;
+  j["dimension"] = D;
+  j["deformation"] = {{"kind", o_.deform}, {"amount", *o_.amount}, {"steps", o_.steps},
+                      {"move", o_.move}};
+  j["metric"] = measure_.name();
+  j["threshold"] = *o_.threshold;
+  j["iterations"] = o_.iterations;
+  j["verify"] = o_.verify;
+  j["control_mesh"] = !o_.no_control_mesh;
+  j["seed"] = o_.seed;
+  j["steps_completed"] = steps_done_;
+  auto phase_json = [](const PhaseStats& s) {
+    nlohmann::ordered_json p;
+    p["elements"] = s.elements;
+    p["vertices"] = s.vertices;
+    p["worst"] = std::isfinite(s.worst) ? nlohmann::ordered_json(s.worst) : "inf";
+    p["mean"] = s.mean;
+    p["inverted"] = s.inverted;
+    return p;
+  };
+  j["initial"] = phase_json(initial_);
+  j["final"] = phase_json(final_);
+  j["totals"] = {{"ops_applied", remesher_.stats().applied()},
+                 {"ops_rejected", remesher_.stats().rejected()}};
+  for (const auto& [name, c] : remesher_.stats().ops) j["operations"][name] = counter_json(c);
+  for (const auto& [name, c] : remesher_.stats().passes)
+    j["passes"][name] = {{"kept", c.applied}, {"rejected", c.rejected}};
+  j["all_steps_injective"] = out.steps_with_inverted == 0 && out.exit_code != kExitBug;
+  j["steps_with_inverted"] = out.steps_with_inverted;
+  j["restored"] = o_.undo ? nlohmann::ordered_json(out.restored) : nlohmann::ordered_json();
+  j["restoration_guaranteed"] = !o_.no_control_mesh;
+  j["exit_code"] = out.exit_code;
+  if (!error_.empty()) j["error"] = error_;
+  j["wall_seconds"] = wall;
+  io::write_file_atomic(o_.out + "/summary.json", j.dump(2) + "\n");
+}
+
+template <int D>
+RunOutcome run_dim(const RunOptions& o, io::RawMesh raw) {
+  if constexpr (D == 3) {
+    (void)o;
+    (void)raw;
+    throw UsageError(
+        "the tetrahedral remesher is not implemented yet; 3D meshes can be checked "
+        "(revmesh check) but not run");
+  } else {
+    Driver<D> driver(o, std::move(raw));
+    return driver.run();
+  }
+}
+
+}  // namespace
+
+RunOutcome run_driver(const RunOptions& in) {
+  RunOptions o = in;
+  io::RawMesh raw;
+  if (o.mesh.empty()) {
+    raw = generate_rect(RectOptions{});
+  } else {
+    raw = io::read_mesh(o.mesh);
+  }
+  const int D = raw.dim;
+  if (o.metric.empty()) o.metric = D == 2 ? "quality" : "dirichlet";
+  if (!o.threshold) o.threshold = o.metric == "dirichlet" ? 45.0 : 0.5;
+  if (!o.amount) {
+    o.amount = o.deform == "stretch" ? 1.5 : o.deform == "compress" ? 0.66
+               : o.deform == "twist" ? 180.0 : o.deform == "bend" ? 90.0 : 1.0;
+  }
+  if (o.move.empty()) o.move = D == 2 ? "boundary" : "all";
+  return D == 2 ? run_dim<2>(o, std::move(raw)) : run_dim<3>(o, std::move(raw));
+}
+
+int cmd_run(RunOptions o) {
+  if (o.steps < 1) {
+    print_error("--steps must be at least 1");
+    return kExitUsage;
+  }
+  if (o.frames != "all" && o.frames != "none") {
+    try {
+      if (std::stoi(o.frames) < 1) throw std::invalid_argument("");
+    } catch (...) {
+      print_error("--frames takes all, none or a positive integer K");
+      return kExitUsage;
+    }
+  }
+  try {
+    return run_driver(o).exit_code;
+  } catch (const io::IoError& e) {
+    print_error(e.what());
+  } catch (const UsageError& e) {
+    print_error(e.what());
+  } catch (const std::invalid_argument& e) {
+    print_error(e.what());
+  }
+  return kExitUsage;
+}
+
+}  // namespace revmesh

@@ -1,0 +1,43 @@
+// `revmesh run`: the deformation driver. Per step: deform (journaled world moves),
+// record stats, remesh (Algorithm 1), check the whole mesh, record stats, write a frame.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace revmesh {
+
+struct RunOptions {
+  std::string mesh;  // empty: the built-in default
+  std::string deform = "stretch";
+  std::optional<double> amount;
+  int steps = 100;
+  std::string move;  // all | boundary (default: boundary in 2D, all in 3D)
+  std::string metric;        // quality | dirichlet (default: quality in 2D, dirichlet in 3D)
+  std::string dirichlet_reference = "regular";
+  std::string tet_harmonic = "inverse-square";
+  std::optional<double> threshold;
+  int iterations = 3;
+  std::string verify = "local";
+  bool no_control_mesh = false;
+  bool undo = false;
+  std::string trace;
+  std::uint64_t seed = 0;
+  std::string frames = "all";  // all | none | K
+  std::string out = "out/run";
+  bool quiet = false;
+};
+
+// Returns the exit code (see commands.hpp).
+int cmd_run(RunOptions o);
+
+// The run's outcome, for `experiment` and tests.
+struct RunOutcome {
+  int exit_code = 0;
+  bool restored = false;
+  std::int64_t steps_with_inverted = 0;
+};
+RunOutcome run_driver(const RunOptions& o);
+
+}  // namespace revmesh

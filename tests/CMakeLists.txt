@@ -1,0 +1,24 @@
+include(GoogleTest)
+# revmesh_test(NAME LABEL file...) : one gtest executable, its tests labelled LABEL.
+function(revmesh_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE revmesh_invariants revmesh_core GTest::gtest_main
+    rapidcheck PkgConfig::GMP)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    REVMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" REVMESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+revmesh_test(test_predicates unit predicates/test_predicates.cpp)
+revmesh_test(test_io unit reference/test_io.cpp)
+revmesh_test(test_mesh unit reference/test_mesh.cpp reference/test_quality.cpp)
+revmesh_test(test_checker unit invariants/test_checker.cpp)
+
+# Mesh-file interop with meshio, gmsh and tetgen (scripts/interop_io.sh, helper tools/io_tool).
+add_executable(revmesh_io_tool tools/io_tool.cpp)
+target_link_libraries(revmesh_io_tool PRIVATE revmesh_core)
+add_test(NAME interop_io
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/interop_io.sh $<TARGET_FILE:revmesh_io_tool>
+    ${CMAKE_CURRENT_BINARY_DIR}/interop_io)
+set_tests_properties(interop_io PROPERTIES LABELS interop TIMEOUT 300)

@@ -1,0 +1,3 @@
+// Unit sphere (OpenCASCADE), mesh size from -clmax.
+SetFactory("OpenCASCADE");
+Sphere(1) = {0, 0, 0, 1};

@@ -1,0 +1,155 @@
+// The invariant checker on valid meshes and on each classic breakage, asserting the
+// kind of violation and the offending ids.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+#include "invariants/checker.hpp"
+
+using namespace revmesh;
+
+TEST(Checker, ValidMeshesPass) {
+  EXPECT_TRUE(check_mesh(fixtures::grid2(4, 3)).ok()) << check_mesh(fixtures::grid2(4, 3)).summary();
+  EXPECT_TRUE(check_mesh(fixtures::grid3(2, 2, 3)).ok());
+  EXPECT_TRUE(check_mesh(fixtures::fan(7)).ok());
+  for (int n = 3; n <= 7; ++n) EXPECT_TRUE(check_mesh(fixtures::around_edge(n)).ok()) << n;
+  const auto r = check_mesh(fixtures::grid3(2, 2, 2));
+  EXPECT_EQ(r.world.positive, 48);
+  EXPECT_EQ(r.material.positive, 48);
+}
+
+TEST(Checker, InvertedElementIsNamed) {
+  auto m = fixtures::grid2(3, 3);
+  auto s = m.element(4);
+  m.remove_element(4);
+  std::swap(s[1], s[2]);
+  m.add_element(s);  // reuses slot 4, now clockwise
+  const auto r = check_mesh(m);
+  ASSERT_TRUE(r.has("inverted_world"));
+  ASSERT_TRUE(r.has("inverted_material"));
+  EXPECT_EQ(r.world.negative, 1);
+  for (const auto& v : r.violations) {
+    if (v.kind == "inverted_world") {
+      EXPECT_EQ(v.elements, (std::vector<std::int64_t>{4}));
+    }
+  }
+  EXPECT_TRUE(r.has("facet_orientation")) << "it folds over its neighbours";
+}
+
+TEST(Checker, InvertedInWorldOnlyIsI2) {
+  auto m = fixtures::quad();
+  m.set_world(1, {0.2, 0.8});  // now on the other side of the diagonal 0-2
+  const auto r = check_mesh(m);
+  EXPECT_TRUE(r.has(Invariant::I2_world));
+  EXPECT_FALSE(r.has(Invariant::I1_material));
+}
+
+TEST(Checker, FacetInThreeElements) {
+  // A third triangle glued on the quad's diagonal.
+  auto m = fixtures::make<2>({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {2, -1}},
+                             {{0, 1, 2}, {0, 2, 3}, {0, 4, 2}});
+  const auto r = check_mesh(m);
+  ASSERT_TRUE(r.has("facet_in_3_elements"));
+  for (const auto& v : r.violations)
+    if (v.kind == "facet_in_3_elements") {
+      EXPECT_EQ(v.vertices, (std::vector<std::int64_t>{0, 2}));
+      EXPECT_EQ(v.elements, (std::vector<std::int64_t>{0, 1, 2}));
+    }
+}
+
+TEST(Checker, TwoTetsMeetingOnlyAtAnEdge) {
+  auto m = fixtures::make<3>(
+      {{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}},
+      {{0, 2, 3, 1}, {0, 4, 5, 1}});
+  ASSERT_GT(pred::orient3d(m.world(0).data(), m.world(2).data(), m.world(3).data(),
+                           m.world(1).data()),
+            0);
+  const auto r = check_mesh(m);
+  EXPECT_TRUE(r.has("star_not_connected"));
+  EXPECT_TRUE(r.has("boundary_not_closed")) << "edge 0-1 lies in four boundary triangles";
+}
+
+TEST(Checker, TwoTrianglesMeetingAtAVertex) {
+  auto m = fixtures::make<2>({{0, 0}, {1, 0}, {0, 1}, {-1, 0}, {0, -1}},
+                             {{0, 1, 2}, {0, 3, 4}});
+  const auto r = check_mesh(m);
+  EXPECT_TRUE(r.has("star_not_connected"));
+  EXPECT_TRUE(r.has("boundary_not_closed"));
+}
+
+TEST(Checker, RepeatedVertex) {
+  auto m = fixtures::make<2>({{0, 0}, {1, 0}, {0, 1}}, {{0, 1, 1}});
+  const auto r = check_mesh(m);
+  EXPECT_TRUE(r.has("repeated_vertex"));
+}
+
+TEST(Checker, StarWindingTwiceIsNotInjective) {
+  // Six positive triangles around vertex 0, each spanning 120 degrees: the link winds
+  // around 0 twice. Every facet and the boundary are fine; only the winding is wrong.
+  std::vector<Point<2>> pts = {{0, 0}};
+  std::vector<Simplex<2>> els;
+  for (int k = 0; k < 6; ++k) {
+    const double a = 2 * M_PI * k / 3, r = (k % 2) ? 1.5 : 1.0;
+    pts.push_back({r * std::cos(a), r * std::sin(a)});
+    els.push_back({0, 1 + k, 1 + (k + 1) % 6});
+  }
+  auto m = fixtures::make<2>(pts, els);
+  const auto r = check_mesh(m);
+  EXPECT_EQ(r.world.positive, 6);
+  ASSERT_TRUE(r.has("star_not_injective_world")) << r.summary();
+  for (const auto& v : r.violations) {
+    if (v.kind == "star_not_injective_world") {
+      EXPECT_EQ(v.vertices, (std::vector<std::int64_t>{0}));
+    }
+  }
+  int w = 0;
+  ASSERT_TRUE(star_winding(m, 0, m.incident(0), Space::world, w));
+  EXPECT_EQ(w, 2);
+}
+
+TEST(Checker, InteriorVertexMovedAcrossItsLink) {
+  auto m = fixtures::grid2(4, 4);
+  // Vertex (2,2) is interior; push it far outside its link in world space.
+  const VId v = 2 * 5 + 2;
+  m.set_world(v, {3.5, 2.1});
+  const auto r = check_mesh(m);
+  EXPECT_TRUE(r.has(Invariant::I2_world));
+  EXPECT_FALSE(r.has(Invariant::I1_material));
+}
+
+TEST(Checker, LocalCheckSeesTheSameBreakage) {
+  auto m = fixtures::grid2(3, 3);
+  m.set_world(5, {10, 10});
+  const auto r = check_local(m, m.incident(5));
+  EXPECT_TRUE(r.has(Invariant::I2_world));
+  EXPECT_TRUE(check_local(fixtures::grid2(3, 3), {0, 1, 2}).ok());
+}
+
+TEST(Checker, OperationFootprintMeasureAndBoundary) {
+  auto m = fixtures::quad();
+  // A valid flip of the diagonal: (0,1,2),(0,2,3) -> (0,1,3),(1,2,3).
+  auto mark = m.mark();
+  m.remove_element(0);
+  m.remove_element(1);
+  m.add_element({0, 1, 3});
+  m.add_element({1, 2, 3});
+  auto r = check_operation(m, footprint_since(m, mark));
+  EXPECT_TRUE(r.ok()) << r.summary();
+  // Moving a boundary vertex is an I4 violation even if orientations stay positive.
+  mark = m.mark();
+  m.set_world(2, {1.1, 1.0});
+  r = check_operation(m, footprint_since(m, mark));
+  EXPECT_TRUE(r.has("boundary_vertex_moved"));
+  EXPECT_TRUE(r.has("measure_changed_world"));
+}
+
+TEST(Checker, TotalMeasureIsExact) {
+  auto m = fixtures::grid3(2, 3, 4);
+  pred::ExactMeasure expected;
+  const double o[3] = {0, 0, 0}, x[3] = {2, 0, 0}, y[3] = {0, 3, 0}, z[3] = {0, 0, 4};
+  expected.add_tetrahedron(o, x, y, z);  // 24 / 6 = 4; the box is 24 = 6 of these
+  pred::ExactMeasure six;
+  for (int i = 0; i < 6; ++i) six.add_tetrahedron(o, x, y, z);
+  EXPECT_TRUE(total_measure(m, Space::world) == six);
+}
