@@ -27,6 +27,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -403,7 +404,7 @@ TetMesh make_grid(int n) {
         const double x = static_cast<double>(i) / n, y = static_cast<double>(j) / n,
                      z = static_cast<double>(k) / n;
         m.material.insert(m.material.end(), {x, y, z});
-        const double angle = (M_PI / 3) * z, cx = x - 0.5, cy = y - 0.5;
+        const double angle = (std::numbers::pi / 3) * z, cx = x - 0.5, cy = y - 0.5;
         m.world.insert(m.world.end(), {0.5 + std::cos(angle) * cx - std::sin(angle) * cy,
                                        0.5 + std::sin(angle) * cx + std::cos(angle) * cy, 1.2 * z});
       }

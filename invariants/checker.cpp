@@ -9,12 +9,18 @@ namespace revmesh {
 
 const char* invariant_name(Invariant i) {
   switch (i) {
-    case Invariant::I1_material: return "I1";
-    case Invariant::I2_world: return "I2";
-    case Invariant::I3_manifold: return "I3";
-    case Invariant::I4_domain: return "I4";
-    case Invariant::I5_revert: return "I5";
-    case Invariant::data_structure: return "data";
+    case Invariant::I1_material:
+      return "I1";
+    case Invariant::I2_world:
+      return "I2";
+    case Invariant::I3_manifold:
+      return "I3";
+    case Invariant::I4_domain:
+      return "I4";
+    case Invariant::I5_revert:
+      return "I5";
+    case Invariant::data_structure:
+      return "data";
   }
   return "?";
 }
@@ -25,7 +31,9 @@ bool CheckReport::has(Invariant inv) const {
   return std::any_of(violations.begin(), violations.end(),
                      [&](const Violation& v) { return v.invariant == inv; });
 }
-bool CheckReport::has(const std::string& kind) const { return count(kind) > 0; }
+bool CheckReport::has(const std::string& kind) const {
+  return count(kind) > 0;
+}
 std::int64_t CheckReport::count(const std::string& kind) const {
   for (const auto& [k, n] : counts)
     if (k == kind) return n;
@@ -58,8 +66,7 @@ std::string CheckReport::summary() const {
   for (const auto& [k, n] : counts) {
     for (const auto& v : violations)
       if (v.kind == k) {
-        out << invariant_name(v.invariant) << " " << k << " (" << n << "): " << v.message
-            << "\n";
+        out << invariant_name(v.invariant) << " " << k << " (" << n << "): " << v.message << "\n";
         break;
       }
   }
@@ -110,8 +117,7 @@ int orientation_of(const Mesh<D>& m, const Simplex<D>& s, Space sp) {
 
 // Orientation of the simplex s with its vertex at local index k replaced by point q.
 template <int D>
-int orientation_replacing(const Mesh<D>& m, const Simplex<D>& s, Space sp, int k,
-                          const double* q) {
+int orientation_replacing(const Mesh<D>& m, const Simplex<D>& s, Space sp, int k, const double* q) {
   const double* p[D + 1];
   for (int i = 0; i <= D; ++i) p[i] = (i == k) ? q : m.position(sp, s[i]).data();
   return pred::orient<D>(p);
@@ -132,8 +138,7 @@ void add_orientation_violation(CheckReport& r, std::size_t cap, Space sp, int o,
 }  // namespace
 
 template <int D>
-bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
-                  int& winding);
+bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding);
 
 namespace {
 
@@ -172,9 +177,9 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
     viol.kind = "star_not_connected";
     viol.vertices = {v};
     viol.elements = to_ids(star);
-    viol.message = "the star of vertex " + std::to_string(v) + " (" +
-                   std::to_string(star.size()) + " elements) falls into pieces: only " +
-                   std::to_string(seen.size()) + " reachable through facets";
+    viol.message = "the star of vertex " + std::to_string(v) + " (" + std::to_string(star.size()) +
+                   " elements) falls into pieces: only " + std::to_string(seen.size()) +
+                   " reachable through facets";
     r.add(std::move(viol), opt.max_examples);
     return;
   }
@@ -202,8 +207,7 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
 // Winding number of the link of v around v in space sp (see check_star). Returns false
 // if it cannot be decided because a star element is degenerate.
 template <int D>
-bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
-                  int& winding) {
+bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding) {
   std::vector<int> sign(star.size());
   for (std::size_t k = 0; k < star.size(); ++k) {
     sign[k] = orientation_of(m, m.element(star[k]), sp);
@@ -256,9 +260,7 @@ struct FacetRecord {
   EId e;
   std::int8_t i;
   std::int8_t parity;
-  bool operator<(const FacetRecord& o) const {
-    return key < o.key || (key == o.key && e < o.e);
-  }
+  bool operator<(const FacetRecord& o) const { return key < o.key || (key == o.key && e < o.e); }
 };
 
 template <int D>
@@ -269,14 +271,13 @@ void report_facet_group(CheckReport& r, const CheckOptions& opt, const Facet<D>&
   v.kind = "facet_in_" + std::to_string(es.size()) + "_elements";
   v.vertices = to_ids(key);
   v.elements = std::vector<std::int64_t>(es.begin(), es.end());
-  v.message = std::string(D == 2 ? "edge " : "triangle ") + ids_text(v.vertices) +
-              " lies in " + std::to_string(es.size()) + " elements: " + ids_text(v.elements);
+  v.message = std::string(D == 2 ? "edge " : "triangle ") + ids_text(v.vertices) + " lies in " +
+              std::to_string(es.size()) + " elements: " + ids_text(v.elements);
   r.add(std::move(v), opt.max_examples);
 }
 
 template <int D>
-void report_same_side(CheckReport& r, const CheckOptions& opt, const Facet<D>& key, EId a,
-                      EId b) {
+void report_same_side(CheckReport& r, const CheckOptions& opt, const Facet<D>& key, EId a, EId b) {
   Violation v;
   v.invariant = Invariant::I3_manifold;
   v.kind = "facet_orientation";
@@ -291,8 +292,8 @@ void report_same_side(CheckReport& r, const CheckOptions& opt, const Facet<D>& k
 // Every ridge of the boundary (a vertex in 2D, an edge in 3D) must lie in exactly two
 // boundary facets, which see it with opposite orientations.
 template <int D>
-void check_boundary_closed(const std::vector<Facet<D>>& boundary_facets,
-                           const CheckOptions& opt, CheckReport& r) {
+void check_boundary_closed(const std::vector<Facet<D>>& boundary_facets, const CheckOptions& opt,
+                           CheckReport& r) {
   struct Ridge {
     std::array<VId, D - 1> key;
     int parity;
@@ -321,10 +322,9 @@ void check_boundary_closed(const std::vector<Facet<D>>& boundary_facets,
       v.invariant = Invariant::I3_manifold;
       v.kind = "boundary_not_closed";
       v.vertices = to_ids(ridges[a].key);
-      v.message = std::string("boundary ") + (D == 2 ? "vertex " : "edge ") +
-                  ids_text(v.vertices) + " lies in " + std::to_string(b - a) +
-                  " boundary facets" + (b - a == 2 ? " with equal orientation" : "") +
-                  " instead of two";
+      v.message = std::string("boundary ") + (D == 2 ? "vertex " : "edge ") + ids_text(v.vertices) +
+                  " lies in " + std::to_string(b - a) + " boundary facets" +
+                  (b - a == 2 ? " with equal orientation" : "") + " instead of two";
       r.add(std::move(v), opt.max_examples);
     }
     a = b;
@@ -357,8 +357,7 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
     }
     usable[e] = 1;
     for (Space sp : {Space::world, Space::material}) {
-      if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material))
-        continue;
+      if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
       const auto c = m.corners(sp, e);
       const int o = pred::orient<D>(c.data());
       auto& counts = sp == Space::world ? r.world : r.material;
@@ -448,15 +447,17 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
   for (EId e : es) {
     const Simplex<D>& s = m.element(e);
     if (has_repeated_vertex<D>(s)) {
-      Violation v{Invariant::I3_manifold, "repeated_vertex", {e}, to_ids(s),
+      Violation v{Invariant::I3_manifold,
+                  "repeated_vertex",
+                  {e},
+                  to_ids(s),
                   "element " + std::to_string(e) + " repeats a vertex"};
       r.add(std::move(v), opt.max_examples);
       continue;
     }
     for (VId w : s) verts.push_back(w);
     for (Space sp : {Space::world, Space::material}) {
-      if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material))
-        continue;
+      if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
       const int o = orientation_of(m, s, sp);
       if (o <= 0) add_orientation_violation(r, opt.max_examples, sp, o, e, to_ids(s));
     }
@@ -466,7 +467,10 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
       const Facet<D> f = m.facet(e, i);
       const auto holders = m.elements_containing(f.data(), D);
       if (std::find(holders.begin(), holders.end(), e) == holders.end()) {
-        Violation v{Invariant::data_structure, "incidence", {e}, to_ids(s),
+        Violation v{Invariant::data_structure,
+                    "incidence",
+                    {e},
+                    to_ids(s),
                     "element " + std::to_string(e) + " is missing from its vertices' incidence"};
         r.add(std::move(v), opt.max_examples);
         continue;
@@ -477,7 +481,10 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
       }
       const EId other = holders.size() == 2 ? (holders[0] == e ? holders[1] : holders[0]) : kNone;
       if (m.neighbor(e, i) != other) {
-        Violation v{Invariant::data_structure, "adjacency", {e, other}, to_ids(f),
+        Violation v{Invariant::data_structure,
+                    "adjacency",
+                    {e, other},
+                    to_ids(f),
                     "stored neighbour of element " + std::to_string(e) + " across facet " +
                         std::to_string(i) + " is " + std::to_string(m.neighbor(e, i)) +
                         ", the facet's other element is " + std::to_string(other)};
@@ -488,8 +495,7 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
         const int j = m.local_opposite(other, f);
         auto g = m.facet(other, j);
         auto fk = f;
-        if (sort_with_parity(fk) == sort_with_parity(g))
-          report_same_side<D>(r, opt, fk, e, other);
+        if (sort_with_parity(fk) == sort_with_parity(g)) report_same_side<D>(r, opt, fk, e, other);
       }
     }
   }
@@ -598,7 +604,10 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   for (const auto& s : fp.added) {
     const EId e = m.find_element(s);
     if (e == kNone) {
-      Violation v{Invariant::data_structure, "missing_element", {}, to_ids(s),
+      Violation v{Invariant::data_structure,
+                  "missing_element",
+                  {},
+                  to_ids(s),
                   "added element " + ids_text(to_ids(s)) + " is not in the mesh"};
       r.add(std::move(v), opt.max_examples);
       continue;
@@ -640,7 +649,10 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     for (const auto& s : survivors) before.add_simplex<D>(before_corners(s, sp).data());
     for (EId e : after_ids) after.add_simplex<D>(m.corners(sp, e).data());
     if (before != after) {
-      Violation v{Invariant::I4_domain, std::string("measure_changed_") + space_name(sp), {}, {},
+      Violation v{Invariant::I4_domain,
+                  std::string("measure_changed_") + space_name(sp),
+                  {},
+                  {},
                   std::string("the operation changed the exact ") + space_name(sp) +
                       " measure of its region from " + before.to_string() + " to " +
                       after.to_string()};
@@ -650,7 +662,10 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // I4: boundary vertices never move.
   for (VId v : fp.moved)
     if (m.is_boundary_vertex(v)) {
-      Violation viol{Invariant::I4_domain, "boundary_vertex_moved", {}, {v},
+      Violation viol{Invariant::I4_domain,
+                     "boundary_vertex_moved",
+                     {},
+                     {v},
                      "boundary vertex " + std::to_string(v) + " was moved"};
       r.add(std::move(viol), opt.max_examples);
     }
@@ -662,8 +677,7 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   auto rb = region_boundary<D>(before_simplices);
   auto ab = region_boundary<D>(after_simplices);
   std::vector<std::pair<Facet<D>, int>> only_before, only_after;
-  std::set_difference(rb.begin(), rb.end(), ab.begin(), ab.end(),
-                      std::back_inserter(only_before));
+  std::set_difference(rb.begin(), rb.end(), ab.begin(), ab.end(), std::back_inserter(only_before));
   std::set_difference(ab.begin(), ab.end(), rb.begin(), rb.end(), std::back_inserter(only_after));
   std::vector<const double*> flat_world, flat_material;
   auto leftover_problem = [&](const Facet<D>& key, bool was_before) {
@@ -671,7 +685,10 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     const auto holders = m.elements_containing(key.data(), D);
     const std::size_t expected = was_before ? 0 : 1;
     if (holders.size() != expected) {
-      Violation v{Invariant::I4_domain, "region_boundary_changed", {}, to_ids(key),
+      Violation v{Invariant::I4_domain,
+                  "region_boundary_changed",
+                  {},
+                  to_ids(key),
                   std::string("facet ") + ids_text(to_ids(key)) +
                       (was_before ? " bounded the region before but is not covered after"
                                   : " bounds the new elements but is not on the mesh boundary")};
@@ -685,7 +702,10 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   for (const auto& [key, parity] : only_before) leftover_problem(key, true);
   for (const auto& [key, parity] : only_after) leftover_problem(key, false);
   if (!exactly_flat<D>(flat_world) || !exactly_flat<D>(flat_material)) {
-    Violation v{Invariant::I4_domain, "boundary_changed", {}, {},
+    Violation v{Invariant::I4_domain,
+                "boundary_changed",
+                {},
+                {},
                 "boundary facets were re-tessellated but not within one exact line / plane"};
     r.add(std::move(v), opt.max_examples);
   }
@@ -701,13 +721,13 @@ pred::ExactMeasure total_measure(const Mesh<D>& m, Space s) {
   return sum;
 }
 
-#define REVMESH_INSTANTIATE(D)                                                              \
-  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);                  \
-  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&,              \
-                                      const CheckOptions&);                                 \
-  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&,              \
-                                          const CheckOptions&);                             \
-  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                      \
+#define REVMESH_INSTANTIATE(D)                                                 \
+  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);     \
+  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&, \
+                                      const CheckOptions&);                    \
+  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&, \
+                                          const CheckOptions&);                \
+  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);         \
   template bool star_winding<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, int&);
 REVMESH_INSTANTIATE(2)
 REVMESH_INSTANTIATE(3)

@@ -39,15 +39,15 @@ struct OrientationCounts {
 };
 
 struct CheckOptions {
-  bool world = true;     // check I2 (and I3's star injectivity) in world space
-  bool material = true;  // check I1 (and star injectivity) in material space
-  bool manifold = true;  // check I3
+  bool world = true;              // check I2 (and I3's star injectivity) in world space
+  bool material = true;           // check I1 (and star injectivity) in material space
+  bool manifold = true;           // check I3
   std::size_t max_examples = 20;  // violations kept per kind (all are counted)
 };
 
 class CheckReport {
  public:
-  std::vector<Violation> violations;  // at most max_examples per kind
+  std::vector<Violation> violations;                         // at most max_examples per kind
   std::vector<std::pair<std::string, std::int64_t>> counts;  // kind -> total, first-seen order
   OrientationCounts world, material;
   bool ok() const { return violations.empty(); }
@@ -75,14 +75,12 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
 // after in both spaces, boundary vertices not moved, boundary facets re-tessellated
 // only within one exact line / plane (I4), and a local I3 check around the change.
 template <int D>
-CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp,
-                            const CheckOptions& opt = {});
+CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt = {});
 
 // Winding number of the link of v around v in space sp, computed exactly: false if a
 // star element is degenerate there. 1 for a locally injective interior vertex.
 template <int D>
-bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
-                  int& winding);
+bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding);
 
 // Exact sum of the signed measures of all elements in one space.
 template <int D>

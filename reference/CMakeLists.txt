@@ -1,14 +1,16 @@
 # Core: mesh with two spaces, quality, mesh files, starting meshes.
 add_library(revmesh_core
   io.cpp io_vtu.cpp io_msh.cpp io_medit.cpp io_tetgen.cpp
-  quality.cpp generate.cpp)
+  quality.cpp generate.cpp print_error.cpp)
 target_include_directories(revmesh_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/revmesh>)
 target_link_libraries(revmesh_core PUBLIC revmesh_predicates Eigen3::Eigen PRIVATE ZLIB::ZLIB)
 set_target_properties(revmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The revmesh command.
-add_executable(revmesh cli.cpp cmd_check.cpp cmd_generate.cpp)
+add_executable(revmesh cli.cpp cmd_check.cpp cmd_generate.cpp experiment.cpp)
+# Where `revmesh experiment` finds scripts/plot_experiment.py (REVMESH_SCRIPTS overrides).
+target_compile_definitions(revmesh PRIVATE REVMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI11
   nlohmann_json::nlohmann_json)
 

@@ -5,12 +5,6 @@
 #include "reference/commands.hpp"
 #include "reference/run.hpp"
 
-namespace revmesh {
-void print_error(const std::string& message) {
-  std::cerr << "revmesh: error: " << message << "\n";
-}
-}  // namespace revmesh
-
 int main(int argc, char** argv) {
   using namespace revmesh;
   CLI::App app{"revmesh: verified local remeshing of triangle and tetrahedral meshes"};
@@ -30,8 +24,7 @@ int main(int argc, char** argv) {
   g->add_option("shape", gen.shape, "rect (triangles) or box (tetrahedra)")
       ->required()
       ->check(CLI::IsMember({"rect", "box"}));
-  g->add_option("--size", gen.size, "extent X,Y or X,Y,Z (default 2,1 / 1,1,3)")
-      ->delimiter(',');
+  g->add_option("--size", gen.size, "extent X,Y or X,Y,Z (default 2,1 / 1,1,3)")->delimiter(',');
   g->add_option("--h", gen.h, "edge length of the grid (default 0.2 / 0.25)");
   g->add_flag("--uniform-diagonals", gen.uniform_diagonals,
               "rect: cut every square along the same diagonal");
@@ -48,7 +41,8 @@ int main(int argc, char** argv) {
   r->add_option("--amount", run.amount,
                 "factor (stretch 1.5, compress 0.66) or angle in degrees (twist 180, bend 90)");
   r->add_option("--steps", run.steps, "number of deformation steps (default 100)");
-  r->add_option("--move", run.move, "vertices the deformation drives (default: boundary in 2D, "
+  r->add_option("--move", run.move,
+                "vertices the deformation drives (default: boundary in 2D, "
                 "all in 3D)")
       ->check(CLI::IsMember({"all", "boundary"}));
   r->add_option("--metric", run.metric, "quality (2D default) or dirichlet (3D default)")
@@ -72,6 +66,11 @@ int main(int argc, char** argv) {
   r->add_option("--out", run.out, "output directory (default out/run)");
   r->add_flag("--quiet", run.quiet, "no progress lines");
 
+  std::string experiment, experiment_out;
+  auto* x = app.add_subcommand("experiment", "re-run one of the thesis's experiments");
+  x->add_option("name", experiment, "2d-stretch | 2d-compress | 2d-threshold")->required();
+  x->add_option("--out", experiment_out, "output directory (default out/NAME)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -83,5 +82,6 @@ int main(int argc, char** argv) {
   if (c->parsed()) return cmd_check(check);
   if (g->parsed()) return cmd_generate(gen);
   if (r->parsed()) return cmd_run(run);
+  if (x->parsed()) return cmd_experiment(experiment, experiment_out);
   return kExitUsage;
 }

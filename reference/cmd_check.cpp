@@ -33,8 +33,8 @@ QualityStats quality_stats(const Mesh<D>& m, const Measure<D>& measure) {
     }
     if (std::isfinite(v)) sum += v, ++finite;
     const auto p = m.corners(Space::world, e);
-    const double angle = D == 2 ? min_angle_degrees(p[0], p[1], p[2])
-                                : min_dihedral_degrees(p[0], p[1], p[2], p[D]);
+    const double angle =
+        D == 2 ? min_angle_degrees(p[0], p[1], p[2]) : min_dihedral_degrees(p[0], p[1], p[2], p[D]);
     st.min_angle = std::min(st.min_angle, angle);
   }
   st.mean = finite ? sum / finite : 0.0;
@@ -81,11 +81,11 @@ int check_dim(const CheckArgs& a, const io::RawMesh& raw, bool two_spaces) {
     for (const auto& [k, n] : r.counts) j["violation_counts"][k] = n;
     j["violations"] = nlohmann::json::array();
     for (const auto& v : r.violations) j["violations"].push_back(violation_json(v));
-    j["quality"] = {{"measure", measure.name()},
-                    {"worst", std::isfinite(qs.worst) ? nlohmann::json(qs.worst)
-                                                      : nlohmann::json("inf")},
-                    {"mean", qs.mean},
-                    {D == 2 ? "min_angle_degrees" : "min_dihedral_degrees", qs.min_angle}};
+    j["quality"] = {
+        {"measure", measure.name()},
+        {"worst", std::isfinite(qs.worst) ? nlohmann::json(qs.worst) : nlohmann::json("inf")},
+        {"mean", qs.mean},
+        {D == 2 ? "min_angle_degrees" : "min_dihedral_degrees", qs.min_angle}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << a.mesh << ": " << D << "D, " << m.num_vertices() << " vertices, "

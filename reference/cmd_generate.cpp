@@ -42,8 +42,8 @@ int cmd_generate(const GenerateArgs& a) {
     print_error(e.what());
     return kExitUsage;
   }
-  std::cerr << "wrote " << a.out << ": " << raw.num_vertices() << " vertices, "
-            << raw.num_cells() << (raw.dim == 2 ? " triangles" : " tetrahedra") << "\n";
+  std::cerr << "wrote " << a.out << ": " << raw.num_vertices() << " vertices, " << raw.num_cells()
+            << (raw.dim == 2 ? " triangles" : " tetrahedra") << "\n";
   return kExitOk;
 }
 

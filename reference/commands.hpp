@@ -31,6 +31,8 @@ struct GenerateArgs {
 };
 int cmd_generate(const GenerateArgs& a);
 
+int cmd_experiment(const std::string& name, const std::string& out);
+
 // "revmesh: error: <message>" on stderr.
 void print_error(const std::string& message);
 

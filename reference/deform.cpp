@@ -50,7 +50,8 @@ Deformation<D>::Deformation(const std::string& kind, double amount, const Mesh<D
         w3 != "dim")
       throw std::invalid_argument(path + ":1: expected 'frames K vertices N dim D'");
     if (dim != D || nv != rest.vertex_slots() || nf < 1 || nf > 100000)
-      throw std::invalid_argument(path + ":1: frame count, vertex count or dimension does not "
+      throw std::invalid_argument(path +
+                                  ":1: frame count, vertex count or dimension does not "
                                   "match the mesh");
     frames_.assign(nf, std::vector<Point<D>>(nv));
     for (long f = 0; f < nf; ++f)
@@ -147,8 +148,7 @@ Point<D> Deformation<D>::keyframe_position(const Point<D>& X, double t) const {
     Point<D> Y{};
     for (int i = 0; i <= D; ++i)
       for (int k = 0; k < D; ++k)
-        Y[k] += lambda[i] / total *
-                ((1 - w) * frames_[f0][el[i]][k] + w * frames_[f1][el[i]][k]);
+        Y[k] += lambda[i] / total * ((1 - w) * frames_[f0][el[i]][k] + w * frames_[f1][el[i]][k]);
     return Y;
   }
   return X;  // outside the input domain: not moved

@@ -62,8 +62,9 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
         r.kind == RecordKind::remove_vertex) {
       auto it = fp.before.find(r.id);
       typename Footprint<D>::VertexState st =
-          it != fp.before.end() ? it->second
-                                : typename Footprint<D>::VertexState{m.world(r.id), m.material(r.id)};
+          it != fp.before.end()
+              ? it->second
+              : typename Footprint<D>::VertexState{m.world(r.id), m.material(r.id)};
       if (r.kind == RecordKind::set_world) std::copy(p, p + D, st.world.begin());
       if (r.kind == RecordKind::set_material) std::copy(p, p + D, st.material.begin());
       if (r.kind == RecordKind::remove_vertex) {

@@ -42,9 +42,7 @@ class Mesh {
   int vertex_slots() const { return static_cast<int>(world_.size()); }
   int element_slots() const { return static_cast<int>(elements_.size()); }
   int num_vertices() const { return vertex_slots() - static_cast<int>(free_vertices_.size()); }
-  int num_elements() const {
-    return element_slots() - static_cast<int>(free_elements_.size());
-  }
+  int num_elements() const { return element_slots() - static_cast<int>(free_elements_.size()); }
   bool vertex_alive(VId v) const { return v >= 0 && v < vertex_slots() && vertex_alive_[v]; }
   bool element_alive(EId e) const {
     return e >= 0 && e < element_slots() && elements_[e][0] != kNone;
@@ -127,7 +125,7 @@ class Mesh {
 
   std::vector<Point<D>> world_, material_;
   std::vector<std::uint8_t> vertex_alive_;
-  std::vector<Simplex<D>> elements_;             // [0] == kNone marks a free slot
+  std::vector<Simplex<D>> elements_;  // [0] == kNone marks a free slot
   std::vector<std::array<EId, D + 1>> adjacency_;
   std::vector<std::vector<EId>> incident_;
   std::vector<VId> free_vertices_;

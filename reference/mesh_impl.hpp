@@ -13,7 +13,9 @@ bool contains_all(const Simplex<D>& s, const VId* vs, int n) {
     if (std::find(s.begin(), s.end(), vs[k]) == s.end()) return false;
   return true;
 }
-inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+inline bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 }  // namespace detail
 
 template <int D>

@@ -42,8 +42,7 @@ std::vector<VId> boundary_neighbours(const Mesh<2>& m, VId v) {
 
 template <>
 Reason Remesher<2>::can_contract_edge(VId keep, VId gone) const {
-  if (keep == gone || !m_.vertex_alive(keep) || !m_.vertex_alive(gone))
-    return Reason::no_such_edge;
+  if (keep == gone || !m_.vertex_alive(keep) || !m_.vertex_alive(gone)) return Reason::no_such_edge;
   const auto ring = m_.elements_around_edge(keep, gone);
   if (ring.empty()) return Reason::no_such_edge;
   if (m_.is_boundary_vertex(gone)) {

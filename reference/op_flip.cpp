@@ -49,8 +49,8 @@ FlipQuad find_quad(const Mesh<2>& m, VId a, VId b) {
 }
 
 bool positive(const Mesh<2>& m, Space s, VId x, VId y, VId z) {
-  return pred::orient2d(m.position(s, x).data(), m.position(s, y).data(),
-                        m.position(s, z).data()) > 0;
+  return pred::orient2d(m.position(s, x).data(), m.position(s, y).data(), m.position(s, z).data()) >
+         0;
 }
 }  // namespace
 
@@ -65,8 +65,8 @@ Reason Remesher<2>::can_flip_edge(VId a, VId b) const {
   if (q.c == q.d || !m_.elements_around_edge(q.c, q.d).empty()) return Reason::link_condition;
   if (!positive(m_, Space::world, a, q.d, q.c) || !positive(m_, Space::world, q.d, b, q.c))
     return Reason::not_convex;
-  if (cfg_.control_mesh && (!positive(m_, Space::material, a, q.d, q.c) ||
-                            !positive(m_, Space::material, q.d, b, q.c)))
+  if (cfg_.control_mesh &&
+      (!positive(m_, Space::material, a, q.d, q.c) || !positive(m_, Space::material, q.d, b, q.c)))
     return Reason::inverted_material;
   return Reason::ok;
 }

@@ -58,8 +58,7 @@ Reason Remesher<2>::smooth_vertex(VId v) {
       if (pred::orient<2>(m_.corners(Space::world, e).data()) <= 0) {
         valid = false;
         why_not = Reason::inverted_world;
-      } else if (cfg_.control_mesh &&
-                 pred::orient<2>(m_.corners(Space::material, e).data()) <= 0) {
+      } else if (cfg_.control_mesh && pred::orient<2>(m_.corners(Space::material, e).data()) <= 0) {
         valid = false;
         why_not = Reason::inverted_material;
       }

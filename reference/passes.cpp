@@ -17,7 +17,8 @@ std::vector<std::pair<VId, VId>> edges_of(const Mesh<D>& m, const std::vector<EI
     if (!m.element_alive(e)) continue;
     const auto& s = m.element(e);
     for (int i = 0; i <= D; ++i)
-      for (int j = i + 1; j <= D; ++j) edges.emplace_back(std::min(s[i], s[j]), std::max(s[i], s[j]));
+      for (int j = i + 1; j <= D; ++j)
+        edges.emplace_back(std::min(s[i], s[j]), std::max(s[i], s[j]));
   }
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -28,8 +29,7 @@ template <int D>
 void keep_alive_unique(const Mesh<D>& m, std::vector<EId>& A) {
   std::sort(A.begin(), A.end());
   A.erase(std::unique(A.begin(), A.end()), A.end());
-  A.erase(std::remove_if(A.begin(), A.end(), [&](EId e) { return !m.element_alive(e); }),
-          A.end());
+  A.erase(std::remove_if(A.begin(), A.end(), [&](EId e) { return !m.element_alive(e); }), A.end());
 }
 }  // namespace
 

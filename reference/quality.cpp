@@ -70,8 +70,8 @@ double tet_quality(const double* a, const double* b, const double* c, const doub
       sum_inv_l += 1.0 / std::sqrt(l2);
     }
   const double rms2 = sum_l2 / 6.0;  // l_rms^2
-  const double harm = (h == TetHarmonic::inverse_square) ? 1.0 / std::sqrt(sum_inv_l2 / 6.0)
-                                                         : 6.0 / sum_inv_l;
+  const double harm =
+      (h == TetHarmonic::inverse_square) ? 1.0 / std::sqrt(sum_inv_l2 / 6.0) : 6.0 / sum_inv_l;
   return 6.0 * std::sqrt(2.0) * volume * harm / (rms2 * rms2);
 }
 
@@ -113,8 +113,7 @@ double min_angle_degrees(const double* a, const double* b, const double* c) {
   return best;
 }
 
-double min_dihedral_degrees(const double* a, const double* b, const double* c,
-                            const double* d) {
+double min_dihedral_degrees(const double* a, const double* b, const double* c, const double* d) {
   const Eigen::Vector3d p[4] = {Eigen::Vector3d(a), Eigen::Vector3d(b), Eigen::Vector3d(c),
                                 Eigen::Vector3d(d)};
   // Normal of the face opposite vertex k, pointing away from vertex k.

@@ -33,8 +33,7 @@ template <int D>
 double dirichlet_energy_regular(const double* const* element);
 // Smallest angle of a triangle / smallest dihedral angle of a tetrahedron, in degrees.
 double min_angle_degrees(const double* a, const double* b, const double* c);
-double min_dihedral_degrees(const double* a, const double* b, const double* c,
-                            const double* d);
+double min_dihedral_degrees(const double* a, const double* b, const double* c, const double* d);
 
 enum class Metric { quality, dirichlet };
 enum class DirichletReference { regular, rest };

@@ -1,30 +1,44 @@
 // The accept-or-roll-back rule (attempt / judge) and the bookkeeping shared by all
 // operations. The passes are in passes.cpp, the operations in op_*.cpp.
+#include "reference/remesher.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "predicates/predicates.hpp"
 #include "reference/footprint.hpp"
-#include "reference/remesher.hpp"
 
 namespace revmesh {
 
 const char* reason_name(Reason r) {
   switch (r) {
-    case Reason::ok: return "ok";
-    case Reason::no_such_edge: return "no_such_edge";
-    case Reason::boundary_edge: return "boundary_edge";
-    case Reason::boundary_vertex: return "boundary_vertex";
-    case Reason::boundary_not_straight: return "boundary_not_straight";
-    case Reason::link_condition: return "link_condition";
-    case Reason::not_convex: return "not_convex";
-    case Reason::inverted_material: return "inverted_material";
-    case Reason::inverted_world: return "inverted_world";
-    case Reason::outside_star: return "outside_star";
-    case Reason::degenerate: return "degenerate";
-    case Reason::ring_too_large: return "ring_too_large";
-    case Reason::no_improvement: return "no_improvement";
+    case Reason::ok:
+      return "ok";
+    case Reason::no_such_edge:
+      return "no_such_edge";
+    case Reason::boundary_edge:
+      return "boundary_edge";
+    case Reason::boundary_vertex:
+      return "boundary_vertex";
+    case Reason::boundary_not_straight:
+      return "boundary_not_straight";
+    case Reason::link_condition:
+      return "link_condition";
+    case Reason::not_convex:
+      return "not_convex";
+    case Reason::inverted_material:
+      return "inverted_material";
+    case Reason::inverted_world:
+      return "inverted_world";
+    case Reason::outside_star:
+      return "outside_star";
+    case Reason::degenerate:
+      return "degenerate";
+    case Reason::ring_too_large:
+      return "ring_too_large";
+    case Reason::no_improvement:
+      return "no_improvement";
   }
   return "?";
 }
@@ -103,9 +117,8 @@ Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutat
       relevant.add(v, 5);
     }
     if (!relevant.ok())
-      throw InvariantViolation(std::string("operation ") + op + " broke an invariant:\n" +
-                                   relevant.summary(),
-                               relevant);
+      throw InvariantViolation(
+          std::string("operation ") + op + " broke an invariant:\n" + relevant.summary(), relevant);
   }
   tx.commit();
   if (depth_ == 0 && observer_) observer_(op, begin);
@@ -156,8 +169,8 @@ Reason Remesher<D>::judge(std::size_t begin) {
 }
 
 template <int D>
-bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates,
-                                       const Point<D>& world, Point<D>& material) const {
+bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const Point<D>& world,
+                                       Point<D>& material) const {
   for (EId e : candidates) {
     const auto w = m_.corners(Space::world, e);
     const int o = pred::orient<D>(w.data());
@@ -191,8 +204,6 @@ bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates,
   }
   return false;
 }
-
-
 
 // The passes (passes.cpp) instantiate the class; these are the members defined here.
 template double Remesher<2>::worst_goodness(const std::vector<EId>&) const;

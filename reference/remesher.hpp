@@ -30,27 +30,27 @@ enum class VerifyMode { off, local, full };
 // Why an operation was not applied.
 enum class Reason {
   ok,
-  no_such_edge,        // the edge / element does not exist
-  boundary_edge,       // a flip of an edge with only one element
-  boundary_vertex,     // a boundary vertex may not move or disappear here
+  no_such_edge,           // the edge / element does not exist
+  boundary_edge,          // a flip of an edge with only one element
+  boundary_vertex,        // a boundary vertex may not move or disappear here
   boundary_not_straight,  // contraction along a boundary that is not exactly straight
-  link_condition,      // contraction would glue the mesh onto itself
-  not_convex,          // the new elements would not all be positive (world)
-  inverted_material,   // a new or changed element is not positive in material space
-  inverted_world,      // a new element is not positive in world space
-  outside_star,        // a smoothing target outside the vertex's star
-  degenerate,          // the construction degenerates (e.g. empty cavity)
-  ring_too_large,      // edge removal of a ring larger than the configured maximum
-  no_improvement,      // valid, but the worst world goodness did not strictly improve
+  link_condition,         // contraction would glue the mesh onto itself
+  not_convex,             // the new elements would not all be positive (world)
+  inverted_material,      // a new or changed element is not positive in material space
+  inverted_world,         // a new element is not positive in world space
+  outside_star,           // a smoothing target outside the vertex's star
+  degenerate,             // the construction degenerates (e.g. empty cavity)
+  ring_too_large,         // edge removal of a ring larger than the configured maximum
+  no_improvement,         // valid, but the worst world goodness did not strictly improve
 };
 const char* reason_name(Reason r);
 
 struct RemeshConfig {
-  double threshold = 0.5;     // q_min for quality, d_max for energy
-  int iterations = 3;         // N of Algorithm 9
-  bool control_mesh = true;   // require material validity (off: thesis 5.2.4)
+  double threshold = 0.5;    // q_min for quality, d_max for energy
+  int iterations = 3;        // N of Algorithm 9
+  bool control_mesh = true;  // require material validity (off: thesis 5.2.4)
   VerifyMode verify = VerifyMode::local;
-  int max_ring = 7;           // edge removal: largest ring tried
+  int max_ring = 7;                // edge removal: largest ring tried
   int max_topological_rounds = 8;  // bound on "while TopologicalPass changes the mesh"
 };
 

@@ -44,7 +44,8 @@ PhaseStats phase_stats(const Mesh<D>& m, const Measure<D>& measure) {
     if (!m.element_alive(e)) continue;
     ++st.elements;
     const double v = measure.value(m, e);
-    if (measure.goodness_of(v) < worst_goodness) worst_goodness = measure.goodness_of(v), st.worst = v;
+    if (measure.goodness_of(v) < worst_goodness)
+      worst_goodness = measure.goodness_of(v), st.worst = v;
     if (std::isfinite(v)) sum += v, ++finite;
     if (pred::orient<D>(m.corners(Space::world, e).data()) <= 0) ++st.inverted;
   }
@@ -84,8 +85,8 @@ class Driver {
   MeasureConfig measure_config() const {
     MeasureConfig c;
     c.metric = o_.metric == "dirichlet" ? Metric::dirichlet : Metric::quality;
-    c.reference = o_.dirichlet_reference == "rest" ? DirichletReference::rest
-                                                   : DirichletReference::regular;
+    c.reference =
+        o_.dirichlet_reference == "rest" ? DirichletReference::rest : DirichletReference::regular;
     c.harmonic = o_.tet_harmonic == "plain" ? TetHarmonic::plain : TetHarmonic::inverse_square;
     return c;
   }
@@ -94,7 +95,7 @@ class Driver {
     c.threshold = *o_.threshold;
     c.iterations = o_.iterations;
     c.control_mesh = !o_.no_control_mesh;
-    c.verify = o_.verify == "off" ? VerifyMode::off
+    c.verify = o_.verify == "off"    ? VerifyMode::off
                : o_.verify == "full" ? VerifyMode::full
                                      : VerifyMode::local;
     return c;
@@ -160,7 +161,10 @@ bool Driver<D>::check_step(int k, bool& injective) {
     }
   }
   if (o_.no_control_mesh == false && total_measure(m_, Space::material) != material_measure_) {
-    bugs.add({Invariant::I4_domain, "material_measure_changed", {}, {},
+    bugs.add({Invariant::I4_domain,
+              "material_measure_changed",
+              {},
+              {},
               "the exact material measure of the mesh changed"},
              5);
   }
@@ -276,8 +280,7 @@ RunOutcome Driver<D>::run() {
     std::cerr << "revmesh run: " << steps_done_ << " steps, " << remesher_.stats().applied()
               << " operations kept, " << remesher_.stats().rejected() << " rejected; worst "
               << measure_.name() << " " << number(final_.worst)
-              << (o_.undo ? (out.restored ? "; input restored bit-for-bit" : "; NOT restored")
-                          : "")
+              << (o_.undo ? (out.restored ? "; input restored bit-for-bit" : "; NOT restored") : "")
               << " -> " << o_.out << "\n";
   return out;
 }
@@ -298,8 +301,8 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   nlohmann::ordered_json j;
   j["input"] = o_.mesh.empty() ? "built-in rectangle" : o_.mesh;
   j["dimension"] = D;
-  j["deformation"] = {{"kind", o_.deform}, {"amount", *o_.amount}, {"steps", o_.steps},
-                      {"move", o_.move}};
+  j["deformation"] = {
+      {"kind", o_.deform}, {"amount", *o_.amount}, {"steps", o_.steps}, {"move", o_.move}};
   j["metric"] = measure_.name();
   j["threshold"] = *o_.threshold;
   j["iterations"] = o_.iterations;
@@ -361,8 +364,11 @@ RunOutcome run_driver(const RunOptions& in) {
   if (o.metric.empty()) o.metric = D == 2 ? "quality" : "dirichlet";
   if (!o.threshold) o.threshold = o.metric == "dirichlet" ? 45.0 : 0.5;
   if (!o.amount) {
-    o.amount = o.deform == "stretch" ? 1.5 : o.deform == "compress" ? 0.66
-               : o.deform == "twist" ? 180.0 : o.deform == "bend" ? 90.0 : 1.0;
+    o.amount = o.deform == "stretch"    ? 1.5
+               : o.deform == "compress" ? 0.66
+               : o.deform == "twist"    ? 180.0
+               : o.deform == "bend"     ? 90.0
+                                        : 1.0;
   }
   if (o.move.empty()) o.move = D == 2 ? "boundary" : "all";
   return D == 2 ? run_dim<2>(o, std::move(raw)) : run_dim<3>(o, std::move(raw));

@@ -13,8 +13,8 @@ struct RunOptions {
   std::string deform = "stretch";
   std::optional<double> amount;
   int steps = 100;
-  std::string move;  // all | boundary (default: boundary in 2D, all in 3D)
-  std::string metric;        // quality | dirichlet (default: quality in 2D, dirichlet in 3D)
+  std::string move;    // all | boundary (default: boundary in 2D, all in 3D)
+  std::string metric;  // quality | dirichlet (default: quality in 2D, dirichlet in 3D)
   std::string dirichlet_reference = "regular";
   std::string tet_harmonic = "inverse-square";
   std::optional<double> threshold;

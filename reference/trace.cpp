@@ -13,7 +13,8 @@ nlohmann::ordered_json point_json(const Point<D>& p) {
 }
 template <int D>
 nlohmann::ordered_json vertex_json(const Mesh<D>& m, VId v) {
-  return {{"id", v}, {"world", point_json<D>(m.world(v))}, {"material", point_json<D>(m.material(v))}};
+  return {
+      {"id", v}, {"world", point_json<D>(m.world(v))}, {"material", point_json<D>(m.material(v))}};
 }
 }  // namespace
 

@@ -21,6 +21,8 @@ using Facet = std::array<VId, D>;
 
 enum class Space { world, material };
 
-inline const char* space_name(Space s) { return s == Space::world ? "world" : "material"; }
+inline const char* space_name(Space s) {
+  return s == Space::world ? "world" : "material";
+}
 
 }  // namespace revmesh

@@ -2,7 +2,7 @@ include(GoogleTest)
 # revmesh_test(NAME LABEL file...) : one gtest executable, its tests labelled LABEL.
 function(revmesh_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE revmesh_invariants revmesh_core GTest::gtest_main
+  target_link_libraries(${name} PRIVATE revmesh_remesh revmesh_invariants revmesh_core GTest::gtest_main
     rapidcheck PkgConfig::GMP)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
@@ -14,6 +14,8 @@ revmesh_test(test_predicates unit predicates/test_predicates.cpp)
 revmesh_test(test_io unit reference/test_io.cpp)
 revmesh_test(test_mesh unit reference/test_mesh.cpp reference/test_quality.cpp)
 revmesh_test(test_checker unit invariants/test_checker.cpp)
+revmesh_test(test_ops2d unit reference/test_ops2d.cpp)
+revmesh_test(test_run unit reference/test_run.cpp)
 
 # Mesh-file interop with meshio, gmsh and tetgen (scripts/interop_io.sh, helper tools/io_tool).
 add_executable(revmesh_io_tool tools/io_tool.cpp)
@@ -22,3 +24,7 @@ add_test(NAME interop_io
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/interop_io.sh $<TARGET_FILE:revmesh_io_tool>
     ${CMAKE_CURRENT_BINARY_DIR}/interop_io)
 set_tests_properties(interop_io PROPERTIES LABELS interop TIMEOUT 300)
+
+# revmesh check against an independent exact checker (scripts/independent_check.py).
+add_test(NAME interop_check_agreement COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/check_agreement.sh $<TARGET_FILE:revmesh> ${CMAKE_CURRENT_BINARY_DIR}/check_agreement)
+set_tests_properties(interop_check_agreement PROPERTIES LABELS interop TIMEOUT 600)

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "reference/generate.hpp"
 #include "reference/convert.hpp"
+#include "reference/generate.hpp"
 #include "reference/mesh.hpp"
 
 namespace revmesh::fixtures {

@@ -10,7 +10,8 @@
 using namespace revmesh;
 
 TEST(Checker, ValidMeshesPass) {
-  EXPECT_TRUE(check_mesh(fixtures::grid2(4, 3)).ok()) << check_mesh(fixtures::grid2(4, 3)).summary();
+  EXPECT_TRUE(check_mesh(fixtures::grid2(4, 3)).ok())
+      << check_mesh(fixtures::grid2(4, 3)).summary();
   EXPECT_TRUE(check_mesh(fixtures::grid3(2, 2, 3)).ok());
   EXPECT_TRUE(check_mesh(fixtures::fan(7)).ok());
   for (int n = 3; n <= 7; ++n) EXPECT_TRUE(check_mesh(fixtures::around_edge(n)).ok()) << n;
@@ -59,20 +60,18 @@ TEST(Checker, FacetInThreeElements) {
 }
 
 TEST(Checker, TwoTetsMeetingOnlyAtAnEdge) {
-  auto m = fixtures::make<3>(
-      {{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}},
-      {{0, 2, 3, 1}, {0, 4, 5, 1}});
-  ASSERT_GT(pred::orient3d(m.world(0).data(), m.world(2).data(), m.world(3).data(),
-                           m.world(1).data()),
-            0);
+  auto m = fixtures::make<3>({{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}},
+                             {{0, 2, 3, 1}, {0, 4, 5, 1}});
+  ASSERT_GT(
+      pred::orient3d(m.world(0).data(), m.world(2).data(), m.world(3).data(), m.world(1).data()),
+      0);
   const auto r = check_mesh(m);
   EXPECT_TRUE(r.has("star_not_connected"));
   EXPECT_TRUE(r.has("boundary_not_closed")) << "edge 0-1 lies in four boundary triangles";
 }
 
 TEST(Checker, TwoTrianglesMeetingAtAVertex) {
-  auto m = fixtures::make<2>({{0, 0}, {1, 0}, {0, 1}, {-1, 0}, {0, -1}},
-                             {{0, 1, 2}, {0, 3, 4}});
+  auto m = fixtures::make<2>({{0, 0}, {1, 0}, {0, 1}, {-1, 0}, {0, -1}}, {{0, 1, 2}, {0, 3, 4}});
   const auto r = check_mesh(m);
   EXPECT_TRUE(r.has("star_not_connected"));
   EXPECT_TRUE(r.has("boundary_not_closed"));

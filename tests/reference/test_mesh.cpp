@@ -37,9 +37,9 @@ TEST(Mesh, FacetFollowedByOppositeVertexKeepsOrientation) {
   auto q = fixtures::quad();
   for (int i = 0; i < 3; ++i) {
     const auto f = q.facet(0, i);
-    EXPECT_EQ(pred::orient2d(q.world(f[0]).data(), q.world(f[1]).data(),
-                             q.world(q.element(0)[i]).data()),
-              1);
+    EXPECT_EQ(
+        pred::orient2d(q.world(f[0]).data(), q.world(f[1]).data(), q.world(q.element(0)[i]).data()),
+        1);
   }
 }
 

@@ -20,8 +20,8 @@ TEST(Quality, FreitagTriangle) {
   EXPECT_NEAR(triangle_quality(kEquilateral[0], kEquilateral[1], kEquilateral[2]), 1.0, 1e-15);
   const double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1}, d[2] = {2, 0};
   EXPECT_NEAR(triangle_quality(a, b, c), std::sqrt(3.0) / 2, 1e-15);  // right isosceles
-  EXPECT_LT(triangle_quality(a, c, b), 0.0);                            // inverted
-  EXPECT_EQ(triangle_quality(a, b, d), 0.0);                            // collinear
+  EXPECT_LT(triangle_quality(a, c, b), 0.0);                          // inverted
+  EXPECT_EQ(triangle_quality(a, b, d), 0.0);                          // collinear
 }
 
 TEST(Quality, WickeTetrahedron) {
@@ -66,8 +66,7 @@ TEST(Quality, Angles) {
   EXPECT_NEAR(min_angle_degrees(a, b, c), 45.0, 1e-12);
   EXPECT_NEAR(min_angle_degrees(kEquilateral[0], kEquilateral[1], kEquilateral[2]), 60.0, 1e-12);
   const auto& t = kRegularTet;
-  EXPECT_NEAR(min_dihedral_degrees(t[0], t[1], t[2], t[3]), std::acos(1.0 / 3) * 180 / M_PI,
-              1e-10);
+  EXPECT_NEAR(min_dihedral_degrees(t[0], t[1], t[2], t[3]), std::acos(1.0 / 3) * 180 / M_PI, 1e-10);
 }
 
 TEST(Quality, MeasureSignIsExact) {

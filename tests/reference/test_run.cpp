@@ -1,0 +1,135 @@
+// End-to-end `revmesh run` on small meshes with --verify full --undo: every step ends
+// injective, the final mesh is valid in both spaces with the input's exact area, and
+// the full undo restores the input bit-for-bit. Same flags twice: same bytes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "invariants/checker.hpp"
+#include "reference/convert.hpp"
+#include "reference/generate.hpp"
+#include "reference/io.hpp"
+#include "reference/run.hpp"
+
+using namespace revmesh;
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path d = fs::path(REVMESH_BINARY_DIR) / "test_run" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+struct Case {
+  std::string deform;
+  double amount;
+  std::string move;
+};
+
+class RunEndToEnd : public ::testing::TestWithParam<Case> {};
+}  // namespace
+
+TEST_P(RunEndToEnd, VerifyFullUndoRestores) {
+  const Case c = GetParam();
+  const fs::path dir = scratch(c.deform + "_" + c.move);
+  RectOptions ro;
+  ro.h = 0.25;
+  io::write_mesh((dir / "in.vtu").string(), generate_rect(ro));
+  RunOptions o;
+  o.mesh = (dir / "in.vtu").string();
+  o.deform = c.deform;
+  o.amount = c.amount;
+  o.steps = 40;
+  o.move = c.move;
+  o.verify = "full";
+  o.undo = true;
+  o.trace = (dir / "trace.jsonl").string();
+  o.out = (dir / "out").string();
+  o.quiet = true;
+  const RunOutcome r = run_driver(o);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(r.restored);
+  EXPECT_EQ(r.steps_with_inverted, 0);
+  // Every remeshed row ends with no inverted element.
+  std::istringstream stats(slurp(dir / "out" / "stats.csv"));
+  std::string line;
+  std::getline(stats, line);
+  int remeshed_rows = 0;
+  while (std::getline(stats, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 10u) << line;
+    if (f[1] == "remeshed") {
+      ++remeshed_rows;
+      EXPECT_EQ(f[6], "0") << line;
+    }
+  }
+  EXPECT_EQ(remeshed_rows, 40);
+  // final.vtu: valid in world, and its material positions a valid mesh of the same area.
+  const io::RawMesh fin = io::read_mesh((dir / "out" / "final.vtu").string());
+  const io::RawMesh in = io::read_mesh((dir / "in.vtu").string());
+  const Mesh<2> fm = to_mesh<2>(fin);
+  EXPECT_TRUE(check_mesh(fm).ok()) << check_mesh(fm).summary();
+  EXPECT_TRUE(total_measure(fm, Space::material) == total_measure(to_mesh<2>(in), Space::world));
+  // restored.vtu equals the input bit-for-bit.
+  const io::RawMesh back = io::read_mesh((dir / "out" / "restored.vtu").string());
+  EXPECT_EQ(back.cells, in.cells);
+  EXPECT_EQ(back.world, in.world);
+}
+
+INSTANTIATE_TEST_SUITE_P(Thesis2D, RunEndToEnd,
+                         ::testing::Values(Case{"stretch", 1.5, "boundary"},
+                                           Case{"stretch", 1.5, "all"},
+                                           Case{"compress", 0.66, "boundary"},
+                                           Case{"compress", 0.66, "all"}, Case{"bend", 60, "all"}));
+
+TEST(RunEndToEnd, CompressRemovesElements) {
+  const fs::path dir = scratch("compress_count");
+  RunOptions o;
+  o.deform = "compress";
+  o.amount = 0.66;
+  o.steps = 50;
+  o.move = "boundary";
+  o.frames = "none";
+  o.out = dir.string();
+  o.quiet = true;
+  EXPECT_EQ(run_driver(o).exit_code, 0);
+  const io::RawMesh fin = io::read_mesh((dir / "final.vtu").string());
+  EXPECT_LT(fin.num_cells(), generate_rect(RectOptions{}).num_cells());
+}
+
+TEST(RunEndToEnd, SameFlagsSameBytes) {
+  std::string final_vtu[2], trace[2], stats_without_seconds[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path dir = scratch("determinism" + std::to_string(k));
+    RunOptions o;
+    o.deform = "compress";
+    o.amount = 0.7;
+    o.steps = 30;
+    o.out = dir.string();
+    o.trace = (dir / "trace.jsonl").string();
+    o.quiet = true;
+    ASSERT_EQ(run_driver(o).exit_code, 0);
+    final_vtu[k] = slurp(dir / "final.vtu");
+    trace[k] = slurp(dir / "trace.jsonl");
+    std::istringstream s(slurp(dir / "stats.csv"));
+    for (std::string line; std::getline(s, line);)
+      stats_without_seconds[k] += line.substr(0, line.rfind(',')) + "\n";
+  }
+  EXPECT_EQ(final_vtu[0], final_vtu[1]);
+  EXPECT_EQ(trace[0], trace[1]);
+  EXPECT_EQ(stats_without_seconds[0], stats_without_seconds[1]);
+  EXPECT_FALSE(trace[0].empty());
+}
