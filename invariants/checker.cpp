@@ -208,10 +208,12 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
 // if it cannot be decided because a star element is degenerate.
 template <int D>
 bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding) {
+  // Only a star of positive elements is judged: a non-positive element is already a
+  // violation of I1 / I2 of its own, and with one the winding says nothing new.
   std::vector<int> sign(star.size());
   for (std::size_t k = 0; k < star.size(); ++k) {
     sign[k] = orientation_of(m, m.element(star[k]), sp);
-    if (sign[k] == 0) return false;
+    if (sign[k] <= 0) return false;
   }
   // Try the centroids of the star elements in turn until one gives a generic ray.
   for (std::size_t t = 0; t < star.size(); ++t) {
@@ -709,7 +711,13 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
                 "boundary facets were re-tessellated but not within one exact line / plane"};
     r.add(std::move(v), opt.max_examples);
   }
-  r.merge(check_local(m, after_ids, opt), opt.max_examples);
+  // The local check, less its orientation verdicts on world elements: those were judged
+  // above with the rule for changed elements.
+  const CheckReport local = check_local(m, after_ids, opt);
+  CheckReport kept;
+  for (const auto& v : local.violations)
+    if (v.invariant != Invariant::I2_world) kept.add(v, opt.max_examples);
+  r.merge(kept, opt.max_examples);
   return r;
 }
 

@@ -3,7 +3,8 @@
 // Every predicate returns the exact sign (-1, 0, +1) of a determinant evaluated on the
 // stored doubles as if in infinite precision. A fast floating-point filter answers when
 // its error bound proves the sign; otherwise CGAL's exact evaluation decides.
-// See docs/predicates.md for the filter and its error bound.
+// See docs/predicates.md for the filter and its error bound. Coordinates must be finite:
+// a NaN or infinity throws std::domain_error (the mesh readers reject them first).
 #pragma once
 
 #include <cstdint>

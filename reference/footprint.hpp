@@ -89,6 +89,7 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
         }
         break;
       case RecordKind::add_vertex:
+      case RecordKind::revive_vertex:
         new_ids.push_back(r.id);
         break;
       case RecordKind::remove_vertex:

@@ -22,6 +22,7 @@ enum class RecordKind : std::uint8_t {
   add_element,     // id = new element; flag = appended (else popped from the free list)
   remove_element,  // id = element; payload = its D+1 vertex ids
   add_vertex,      // id = new vertex; flag = appended
+  revive_vertex,   // id = vertex taken out of the free list; payload = its index there
   remove_vertex,   // id = vertex; payload = world then material position
   set_world,       // id = vertex; payload = previous world position
   set_material,    // id = vertex; payload = previous material position

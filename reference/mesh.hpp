@@ -94,10 +94,13 @@ class Mesh {
   // Alive element with exactly this vertex set (any order), or kNone.
   EId find_element(const Simplex<D>& s) const;
 
-  // ---- the six journaled primitive mutators ----------------------------------------
+  // ---- the journaled primitive mutators ----------------------------------------
   EId add_element(const Simplex<D>& s);
   void remove_element(EId e);
   VId add_vertex(const Point<D>& world, const Point<D>& material);
+  // A vertex with a chosen id: a dead slot, or the next new slot (for replaying traces
+  // of other implementations). Throws std::invalid_argument for an alive or far id.
+  VId add_vertex_at(VId id, const Point<D>& world, const Point<D>& material);
   void remove_vertex(VId v);  // v must have no incident element
   void set_world(VId v, const Point<D>& p);
   void set_material(VId v, const Point<D>& p);

@@ -13,6 +13,13 @@ bool contains_all(const Simplex<D>& s, const VId* vs, int n) {
     if (std::find(s.begin(), s.end(), vs[k]) == s.end()) return false;
   return true;
 }
+template <int D>
+bool has_repeated(const Simplex<D>& s) {
+  for (int i = 0; i <= D; ++i)
+    for (int j = i + 1; j <= D; ++j)
+      if (s[i] == s[j]) return true;
+  return false;
+}
 inline bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
@@ -42,21 +49,37 @@ Mesh<D> Mesh<D>::from_soup(std::vector<Point<D>> world, std::vector<Point<D>> ma
       if (list.empty() || list.back() != e) list.push_back(e);  // repeated vertex: once
     }
   }
+  // Adjacency: sort all facets by their vertex ids; a facet found exactly twice links
+  // its two elements. Elements with a repeated vertex take no part (see link()).
+  struct Rec {
+    Facet<D> key;
+    EId e;
+    int i;
+  };
+  std::vector<Rec> recs;
+  recs.reserve(m.elements_.size() * kVerts);
+  for (EId e = 0; e < m.element_slots(); ++e) {
+    if (detail::has_repeated<D>(m.elements_[e])) continue;
+    for (int i = 0; i < kVerts; ++i) {
+      Facet<D> f = m.facet(e, i);
+      std::sort(f.begin(), f.end());
+      recs.push_back({f, e, i});
+    }
+  }
+  std::sort(recs.begin(), recs.end(), [](const Rec& a, const Rec& b) {
+    return a.key < b.key || (a.key == b.key && a.e < b.e);
+  });
   m.adjacency_.assign(m.elements_.size(), {});
   for (auto& a : m.adjacency_) a.fill(kNone);
-  for (EId e = 0; e < m.element_slots(); ++e)
-    for (int i = 0; i < kVerts; ++i) {
-      // Find the elements sharing this facet; link only when there is exactly one.
-      const Facet<D> f = m.facet(e, i);
-      EId other = kNone;
-      int found = 0;
-      for (EId g : m.incident_[f[0]]) {
-        if (g == e || !detail::contains_all<D>(m.elements_[g], f.data(), D)) continue;
-        other = g;
-        ++found;
-      }
-      m.adjacency_[e][i] = (found == 1) ? other : kNone;
+  for (std::size_t a = 0; a < recs.size();) {
+    std::size_t b = a;
+    while (b < recs.size() && recs[b].key == recs[a].key) ++b;
+    if (b - a == 2) {
+      m.adjacency_[recs[a].e][recs[a].i] = recs[a + 1].e;
+      m.adjacency_[recs[a + 1].e][recs[a + 1].i] = recs[a].e;
     }
+    a = b;
+  }
   return m;
 }
 
@@ -120,13 +143,17 @@ void Mesh<D>::link(EId e) {
     auto it = std::lower_bound(list.begin(), list.end(), e);
     if (it == list.end() || *it != e) list.insert(it, e);
   }
+  // An element with a repeated vertex (broken input) has no neighbours.
+  if (detail::has_repeated<D>(s)) return;
   // Re-derive the adjacency of each facet of e from scratch: the facet's elements.
   for (int i = 0; i < kVerts; ++i) {
     const Facet<D> f = facet(e, i);
     EId others[3];
     int found = 0;
     for (EId g : incident_[f[0]]) {
-      if (g == e || !detail::contains_all<D>(elements_[g], f.data(), D)) continue;
+      if (g == e || detail::has_repeated<D>(elements_[g]) ||
+          !detail::contains_all<D>(elements_[g], f.data(), D))
+        continue;
       if (found < 3) others[found] = g;
       ++found;
     }
@@ -158,7 +185,9 @@ void Mesh<D>::unlink(EId e) {
     EId others[3];
     int found = 0;
     for (EId g : incident_[f[0]]) {
-      if (!detail::contains_all<D>(elements_[g], f.data(), D)) continue;
+      if (detail::has_repeated<D>(elements_[g]) ||
+          !detail::contains_all<D>(elements_[g], f.data(), D))
+        continue;
       if (found < 3) others[found] = g;
       ++found;
     }
@@ -231,6 +260,30 @@ VId Mesh<D>::add_vertex(const Point<D>& w, const Point<D>& m) {
 }
 
 template <int D>
+VId Mesh<D>::add_vertex_at(VId id, const Point<D>& w, const Point<D>& m) {
+  if (id == vertex_slots() && free_vertices_.empty()) return add_vertex(w, m);
+  if (id == vertex_slots()) {
+    // Append without touching the free list.
+    world_.push_back(w);
+    material_.push_back(m);
+    vertex_alive_.push_back(1);
+    incident_.emplace_back();
+    journal_.push(RecordKind::add_vertex, id, true);
+    return id;
+  }
+  if (id < 0 || id > vertex_slots() || vertex_alive_[id])
+    throw std::invalid_argument("vertex id " + std::to_string(id) + " is in use or out of range");
+  const auto it = std::find(free_vertices_.begin(), free_vertices_.end(), id);
+  const double index = static_cast<double>(it - free_vertices_.begin());
+  free_vertices_.erase(it);
+  world_[id] = w;
+  material_[id] = m;
+  vertex_alive_[id] = 1;
+  journal_.push(RecordKind::revive_vertex, id, &index, 1);
+  return id;
+}
+
+template <int D>
 void Mesh<D>::remove_vertex(VId v) {
   if (!incident_[v].empty()) throw std::logic_error("remove_vertex: vertex still in use");
   double data[2 * D];
@@ -292,6 +345,12 @@ void Mesh<D>::undo_to(std::size_t mark) {
           vertex_alive_[r.id] = 0;
           free_vertices_.push_back(r.id);
         }
+        break;
+      case RecordKind::revive_vertex:
+        world_[r.id].fill(0.0);
+        material_[r.id].fill(0.0);
+        vertex_alive_[r.id] = 0;
+        free_vertices_.insert(free_vertices_.begin() + static_cast<std::ptrdiff_t>(data[0]), r.id);
         break;
       case RecordKind::remove_vertex:
         free_vertices_.pop_back();

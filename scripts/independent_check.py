@@ -96,10 +96,10 @@ def main():
     counts = Counter()
     ids = defaultdict(list)
 
-    def note(kind, e):
+    def note(kind, example):  # example: an element id, or a ridge's vertex ids
         counts[kind] += 1
         if len(ids[kind]) < MAX_IDS:
-            ids[kind].append(e)
+            ids[kind].append(example)
 
     facets = defaultdict(list)  # sorted facet -> [(element, induced parity)]
     for e, el in enumerate(elements):
@@ -129,9 +129,7 @@ def main():
         kind = ("boundary_ridges_not_in_2" if len(signs) != 2 else
                 "boundary_ridges_same_orientation" if signs[0] == signs[1] else None)
         if kind:
-            counts[kind] += 1
-            if len(ids[kind]) < MAX_IDS:
-                ids[kind].append(list(r))
+            note(kind, list(r))
 
     defects = ["negative", "degenerate", "repeated_vertex", "facets_in_more_than_2",
                "facets_same_orientation", "boundary_ridges_not_in_2",

@@ -25,6 +25,7 @@ import os
 import re
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ beside the scripts
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import plot_stats as ps  # noqa: E402  (sets the Agg backend and style)
@@ -213,17 +214,15 @@ def experiment_2d(directory, name):
                           alpha=0.9))
         fig.suptitle(f"2D {kind} experiment ({run})", fontsize=11)
         fig.tight_layout()
-        ps.save_png(fig, os.path.join(directory, f"mesh_{label}.png"))
+        ps.save_png(fig, os.path.join(directory, f"mesh_{label}.png"), tight=True)
 
     # side by side, same colour scale and same axes
     side_by_side = width / max(height, 1e-9) > 1.2
     if side_by_side:
         fig_h = min(5.5, max(3.2, 1.7 + 4.9 * height / width))
-        fig, axes = plt.subplots(1, 2, figsize=(11, fig_h), sharey=True,
-                                 layout="constrained")
+        fig, axes = plt.subplots(1, 2, figsize=(11, fig_h), sharey=True)
     else:
-        fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True,
-                                 layout="constrained")
+        fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
     colls = []
     for ax, (label, mesh) in zip(axes, (("before", before),
                                         ("after", after))):
@@ -236,11 +235,17 @@ def experiment_2d(directory, name):
     else:
         axes[0].set_xlabel("")
     fig.suptitle(f"2D {kind} experiment ({run}{thr_text})", fontsize=11)
-    cb = fig.colorbar(colls[1], ax=list(axes), extend="min" if any_inv
-                      else "neither", shrink=0.9, pad=0.01, aspect=25)
+    fig.tight_layout(rect=(0, 0, 0.92, 1))
+    # a colour bar exactly as tall as the (aspect-locked) right/bottom panel
+    cax = axes[1].inset_axes([1.03, 0.0, 0.025 if side_by_side else 0.03,
+                              1.0])
+    cax.grid(False)
+    cb = fig.colorbar(colls[1], cax=cax, extend="min" if any_inv
+                      else "neither")
     cb.set_label("element quality (darker = lower)"
                  + ("; red: inverted" if any_inv else ""))
-    ps.save_png(fig, os.path.join(directory, "mesh_before_after.png"))
+    ps.save_png(fig, os.path.join(directory, "mesh_before_after.png"),
+                tight=True)
 
     b, a = facts["before"], facts["after"]
     print(f"experiment: {name} ({run}{', q_min = %g' % thr if thr is not None else ''})")

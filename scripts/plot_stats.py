@@ -212,9 +212,10 @@ def clip_infinite(values, energy, finite_pool):
     return out, top, mask
 
 
-def save_png(fig, path):
+def save_png(fig, path, tight=False):
+    extra = {"bbox_inches": "tight", "pad_inches": 0.12} if tight else {}
     try:
-        fig.savefig(path, dpi=DPI, metadata={"Software": None})
+        fig.savefig(path, dpi=DPI, metadata={"Software": None}, **extra)
     except OSError as e:
         raise InputError(f"{path}: cannot write ({e.strerror})") from None
     finally:
@@ -305,7 +306,8 @@ def plot_stats_figure(stats, summary, out_png, title=None):
 
     xe = [r["step"] for r in re_]
     ye = [r["elements"] for r in re_]
-    axn.step(xe, ye, where="post", color=COLOR_ELEMENTS, lw=1.3)
+    axn.step(xe, ye, where="post", color=COLOR_ELEMENTS, lw=1.3,
+             marker="o" if len(xe) == 1 else None, ms=3)
     axn.set_ylabel("elements")
     axn.set_xlabel("step")
     emin, emax = min(ye), max(ye)
@@ -313,7 +315,7 @@ def plot_stats_figure(stats, summary, out_png, title=None):
     axn.set_ylim(emin - pad, emax + pad)
     axn.yaxis.set_major_locator(MaxNLocator(integer=True, nbins=4))
     axn.yaxis.get_major_formatter().set_useOffset(False)
-    axn.xaxis.set_major_locator(MaxNLocator(integer=True,
+    axn.xaxis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1,
                                             steps=[1, 2, 2.5, 5, 10]))
     first = min([r["step"] for r in stats["rows"]])
     last = max([r["step"] for r in stats["rows"]])

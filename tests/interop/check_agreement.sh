@@ -154,6 +154,17 @@ else
   ko tetgen_box "tetgen failed: $(tail -1 tetgen_box.log)"
 fi
 
+# ---- revmesh's own generator and writers ------------------------------------------------
+for kind in rect box; do
+  for ext in msh mesh; do
+    if "$REVMESH" generate $kind -o "generated_$kind.$ext" >/dev/null 2>"generated_$kind.$ext.err"; then
+      check "generated_${kind}_$ext" "generated_$kind.$ext" 0
+    else
+      ko "generated_${kind}_$ext" "revmesh generate failed: $(head -c 200 "generated_$kind.$ext.err")"
+    fi
+  done
+done
+
 # ---- hand-made meshes -----------------------------------------------------------------
 # Writes the files and prints, for the near-degenerate ones, how many orientations naive
 # double-precision arithmetic gets wrong (must be > 0, or the case would prove nothing).

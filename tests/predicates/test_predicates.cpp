@@ -470,12 +470,13 @@ RC_GTEST_PROP(Property, PermutationParity, ()) {
   const auto p = *gen_case();
   std::array<int, 5> perm{0, 1, 2, 3, 4};
   const int rounds = *rc::gen::inRange(1, 6);
+  const auto seed = *rc::gen::arbitrary<std::uint64_t>();
   int parity = 1;
   // Random transpositions among the first n points of each predicate.
   auto permuted = [&](int n) {
     perm = {0, 1, 2, 3, 4};
     parity = 1;
-    std::mt19937_64 rng(static_cast<std::uint64_t>(rounds) * 977 + static_cast<std::uint64_t>(n));
+    std::mt19937_64 rng(seed + static_cast<std::uint64_t>(n));
     for (int r = 0; r < rounds; ++r) {
       const int i = static_cast<int>(rng() % n), j = static_cast<int>(rng() % n);
       if (i != j) {

@@ -144,3 +144,18 @@ TEST(Journal, RandomPrimitiveSequencesUndo) {
     ASSERT_EQ(m.first_difference(snapshot), "") << "round " << round;
   }
 }
+
+TEST(Journal, AddVertexAtKeepsTheFreeListOrder) {
+  auto m = fixtures::make<2>({{0, 0}, {1, 0}, {0, 1}, {5, 5}, {6, 6}, {7, 7}}, {{0, 1, 2}});
+  m.remove_vertex(4);
+  m.remove_vertex(3);
+  m.remove_vertex(5);
+  m.clear_journal();
+  const auto snapshot = m;
+  EXPECT_EQ(m.add_vertex_at(3, {0.5, 0.5}, {0.5, 0.5}), 3);
+  EXPECT_EQ(m.add_vertex_at(6, {2, 2}, {2, 2}), 6) << "the next new slot";
+  EXPECT_THROW(m.add_vertex_at(0, {0, 0}, {0, 0}), std::invalid_argument);
+  EXPECT_THROW(m.add_vertex_at(9, {0, 0}, {0, 0}), std::invalid_argument);
+  m.undo_to(0);
+  EXPECT_EQ(m.first_difference(snapshot), "");
+}

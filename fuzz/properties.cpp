@@ -1,0 +1,293 @@
+// Property-based tests (RapidCheck): the proof that the invariants hold.
+//
+// Each property states one clause of SPEC section 3 over random meshes, deformations and
+// settings (generators.hpp). The default test run executes them with a fixed seed
+// (RC_PARAMS set by CTest); `scripts/test.sh --fuzz` runs the long campaign.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fuzz/generators.hpp"
+#include "invariants/checker.hpp"
+#include "reference/footprint.hpp"
+#include "reference/io.hpp"
+#include "reference/remesher.hpp"
+#include "reference/run.hpp"
+
+using namespace revmesh;
+using namespace revmesh::fuzz;
+
+namespace {
+
+// The checker's verdict on the mesh with world validity ignored (the deformation may
+// have inverted elements; operations must only not make things worse).
+template <int D>
+bool material_and_manifold_ok(const Mesh<D>& m, std::string& why) {
+  const CheckReport r = check_mesh(m);
+  for (const auto& v : r.violations) {
+    if (v.invariant == Invariant::I2_world || v.kind == "star_not_injective_world") continue;
+    why = v.message;
+    return false;
+  }
+  return true;
+}
+
+template <int D>
+int count_world_nonpositive(const Mesh<D>& m) {
+  int n = 0;
+  for (EId e = 0; e < m.element_slots(); ++e)
+    if (m.element_alive(e) && pred::orient<D>(m.corners(Space::world, e).data()) <= 0) ++n;
+  return n;
+}
+
+// One random 2D operation at a random place. Returns its reason.
+Reason random_operation(Remesher<2>& r, const Mesh<2>& m, int& kind) {
+  kind = *rc::gen::inRange(0, 4);
+  std::vector<EId> alive;
+  for (EId e = 0; e < m.element_slots(); ++e)
+    if (m.element_alive(e)) alive.push_back(e);
+  // Half of the time the worst element (where the passes would act), else any.
+  EId e = alive[*rc::gen::inRange<std::size_t>(0, alive.size())];
+  if (*rc::gen::arbitrary<bool>())
+    for (EId f : alive)
+      if (r.measure().goodness(m, f) < r.measure().goodness(m, e)) e = f;
+  const auto s = m.element(e);
+  int i = *rc::gen::inRange(0, 3);
+  const int j = (i + 1 + *rc::gen::inRange(0, 2)) % 3;
+  if (kind == 3)  // smoothing: prefer an interior vertex of e
+    for (int k = 0; k < 3; ++k)
+      if (!m.is_boundary_vertex(s[(i + k) % 3])) {
+        i = (i + k) % 3;
+        break;
+      }
+  switch (kind) {
+    case 0:
+      return r.flip_edge(s[i], s[j]);
+    case 1:
+      return r.contract_edge(s[i], s[j]);
+    case 2:
+      return r.insert_vertex(e);
+    default:
+      return r.smooth_vertex(s[i]);
+  }
+}
+
+const char* kind_name(int k) {
+  static const char* names[] = {"flip", "contraction", "insertion", "smoothing"};
+  return names[k];
+}
+
+}  // namespace
+
+// Every single operation, applied anywhere its precondition allows, keeps I1–I4 (the
+// checker in full mode runs inside attempt()), and its undo restores the snapshot.
+RC_GTEST_PROP(Operations, KeepInvariantsAndUndoToSnapshot, ()) {
+  Mesh<2> m = random_mesh<2>();
+  RC_ASSERT(check_mesh(m).ok());
+  random_world_motion(m, *rc::gen::element(0.0, 0.2, 0.5));
+  m.clear_journal();
+  const Mesh<2> snapshot = m;
+  const int inverted_before = count_world_nonpositive(m);
+  RemeshConfig cfg;
+  cfg.verify = VerifyMode::full;
+  cfg.threshold = *rc::gen::element(0.3, 0.5, 0.8, 1.0);
+  Remesher<2> r(m, Measure<2>(), cfg);
+  int kind = 0;
+  Reason why = Reason::ok;
+  try {
+    why = random_operation(r, m, kind);
+  } catch (const InvariantViolation& v) {
+    RC_LOG() << medit_text(snapshot);
+    RC_FAIL(std::string(kind_name(kind)) + ": " + v.what());
+  }
+  RC_TAG(kind_name(kind), reason_name(why));
+  std::string problem;
+  if (!material_and_manifold_ok(m, problem)) {
+    RC_LOG() << medit_text(snapshot);
+    RC_FAIL(std::string(kind_name(kind)) + " left: " + problem);
+  }
+  RC_ASSERT(count_world_nonpositive(m) <= inverted_before);
+  if (why != Reason::ok) RC_ASSERT(m.first_difference(snapshot) == std::string());
+  m.undo_to(0);
+  RC_ASSERT(m.first_difference(snapshot) == std::string());
+}
+
+// A whole run — random mesh, a sequence of random deformations, remeshing after each —
+// followed by a full undo restores connectivity, ids and both spaces bit-for-bit (I5).
+RC_GTEST_PROP(Runs, FullUndoRestoresTheInput, ()) {
+  Mesh<2> m = random_mesh<2>(4);
+  const Mesh<2> input = m;
+  RemeshConfig cfg;
+  cfg.verify = *rc::gen::element(VerifyMode::off, VerifyMode::local);
+  cfg.threshold = *rc::gen::element(0.2, 0.5, 0.7);
+  cfg.iterations = *rc::gen::inRange(1, 4);
+  Remesher<2> r(m, Measure<2>(), cfg);
+  const int steps = *rc::gen::inRange(1, 6);
+  for (int k = 0; k < steps; ++k) {
+    random_world_motion(m, *rc::gen::element(0.1, 0.3, 0.6));
+    try {
+      r.remesh_step();
+    } catch (const InvariantViolation& v) {
+      RC_LOG() << medit_text(input);
+      RC_FAIL(std::string("step ") + std::to_string(k) + ": " + v.what());
+    }
+    std::string problem;
+    RC_ASSERT(material_and_manifold_ok(m, problem));
+    RC_ASSERT(total_measure(m, Space::material) == total_measure(input, Space::material));
+  }
+  m.undo_to(0);
+  const std::string diff = m.first_difference(input);
+  if (!diff.empty()) RC_LOG() << medit_text(input);
+  RC_ASSERT(diff == std::string());
+}
+
+// The remesher never makes the worst world goodness of the touched region worse, and
+// never creates an element that is not positive in material space: re-derived here from
+// each operation's footprint, independently of the acceptance code.
+RC_GTEST_PROP(Operations, ImproveTheirRegionAndKeepMaterialPositive, ()) {
+  Mesh<2> m = random_mesh<2>(4);
+  random_world_motion(m, *rc::gen::element(0.2, 0.5));
+  m.clear_journal();
+  const Measure<2> q;
+  RemeshConfig cfg;
+  cfg.verify = VerifyMode::off;
+  cfg.threshold = *rc::gen::element(0.5, 0.8);
+  int checked = 0;
+  Remesher<2> r(m, q, cfg, [&](const char*, std::size_t begin) {
+    const Footprint<2> fp = footprint_since(m, begin);
+    double before = std::numeric_limits<double>::infinity(), after = before;
+    auto value = [&](const Simplex<2>& s, bool old) {
+      const double* w[3];
+      const double* mat[3];
+      for (int i = 0; i < 3; ++i) {
+        w[i] = (old ? fp.position_before(m, Space::world, s[i]) : m.world(s[i])).data();
+        mat[i] = (old ? fp.position_before(m, Space::material, s[i]) : m.material(s[i])).data();
+      }
+      return q.goodness_of(q.value_of(w, mat));
+    };
+    std::vector<Simplex<2>> region_after = fp.added;
+    for (VId v : fp.moved)
+      for (EId e : m.incident(v)) region_after.push_back(m.element(e));
+    for (const auto& s : fp.removed) before = std::min(before, value(s, true));
+    for (const auto& s : region_after) {
+      const double* mat[3] = {m.material(s[0]).data(), m.material(s[1]).data(),
+                              m.material(s[2]).data()};
+      RC_ASSERT(pred::orient2d(mat[0], mat[1], mat[2]) > 0);
+      after = std::min(after, value(s, false));
+      if (std::find(fp.added.begin(), fp.added.end(), s) == fp.added.end())
+        before = std::min(before, value(s, true));
+    }
+    RC_ASSERT(after > before);
+    ++checked;
+  });
+  r.remesh_step();
+  RC_TAG(checked > 0 ? "operations kept" : "nothing kept");
+}
+
+// The checker against mutated meshes: each mutation is reported as the right violation.
+RC_GTEST_PROP(Checker, ReportsEachMutation, ()) {
+  const bool three_d = *rc::gen::arbitrary<bool>();
+  auto run = [&](auto m) {
+    using M = decltype(m);
+    constexpr int D = M::kDim;
+    RC_ASSERT(check_mesh(m).ok());
+    std::vector<EId> alive;
+    for (EId e = 0; e < m.element_slots(); ++e) alive.push_back(e);
+    const EId e = alive[*rc::gen::inRange<std::size_t>(0, alive.size())];
+    const int mutation = *rc::gen::inRange(0, 4);
+    const Simplex<D> s = m.element(e);
+    CheckReport r;
+    if (mutation == 0) {  // flip one element's orientation
+      Simplex<D> t = s;
+      std::swap(t[0], t[1]);
+      m.remove_element(e);
+      m.add_element(t);
+      r = check_mesh(m);
+      RC_ASSERT(r.has("inverted_world"));
+      RC_ASSERT(r.has("inverted_material"));
+    } else if (mutation == 1) {  // duplicate one element
+      m.add_element(s);
+      r = check_mesh(m);
+      RC_ASSERT(r.has("facet_in_" + std::to_string(2 + 1) + "_elements") ||
+                r.has("facet_orientation") || r.has("star_not_injective_world"));
+      RC_ASSERT(!r.ok());
+    } else if (mutation == 2) {  // move an interior vertex far across its link (world only)
+      std::vector<VId> interior;
+      for (VId w = 0; w < m.vertex_slots(); ++w)
+        if (!m.is_boundary_vertex(w)) interior.push_back(w);
+      RC_PRE(!interior.empty());
+      const VId v = interior[*rc::gen::inRange<std::size_t>(0, interior.size())];
+      // Beyond the whole mesh: its link no longer winds around it.
+      double extent = 0;
+      for (VId w = 0; w < m.vertex_slots(); ++w) extent = std::max(extent, std::abs(m.world(w)[0]));
+      Point<D> p = m.world(v);
+      p[0] += 10 * extent + 10;
+      m.set_world(v, p);
+      r = check_mesh(m);
+      RC_ASSERT(r.has(Invariant::I2_world) || r.has("star_not_injective_world"));
+      RC_ASSERT(!r.has(Invariant::I1_material));
+    } else {  // glue a separate element onto one ridge of e (an edge in 3D, a vertex in 2D)
+      Point<D> far;
+      far.fill(500.0);
+      std::vector<VId> fresh;
+      for (int k = 0; k < 2; ++k) {
+        Point<D> p = far;
+        p[k] += 1.0;
+        fresh.push_back(m.add_vertex(p, p));
+      }
+      Simplex<D> g;
+      if constexpr (D == 2) {
+        g = {s[0], fresh[0], fresh[1]};
+      } else {
+        Point<D> p = far;
+        p[2] += 1.0;
+        fresh.push_back(m.add_vertex(p, p));
+        g = {s[0], s[1], fresh[0], fresh[1]};
+      }
+      const auto c = [&] {
+        std::array<const double*, D + 1> pts;
+        for (int i = 0; i <= D; ++i) pts[i] = m.world(g[i]).data();
+        return pts;
+      }();
+      if (pred::orient<D>(c.data()) < 0) std::swap(g[D - 1], g[D]);
+      m.add_element(g);
+      r = check_mesh(m);
+      RC_ASSERT(r.has("star_not_connected") || r.has("boundary_not_closed"));
+    }
+  };
+  if (three_d)
+    run(random_mesh<3>(2));
+  else
+    run(random_mesh<2>(4));
+}
+
+// Determinism: the same input, flags and seed give byte-identical outputs.
+RC_GTEST_PROP(Runs, SameSeedSameBytes, ()) {
+  RunOptions o;
+  o.deform = *rc::gen::element<std::string>("stretch", "compress", "bend");
+  o.amount = o.deform == "stretch" ? 1.4 : o.deform == "compress" ? 0.7 : 45.0;
+  o.steps = *rc::gen::inRange(2, 12);
+  o.move = *rc::gen::element<std::string>("all", "boundary");
+  o.threshold = *rc::gen::element(0.4, 0.6);
+  o.frames = "none";
+  o.quiet = true;
+  std::string bytes[2];
+  for (int k = 0; k < 2; ++k) {
+    const auto dir = std::filesystem::path(REVMESH_BINARY_DIR) / "fuzz_det" / std::to_string(k);
+    std::filesystem::remove_all(dir);
+    o.out = dir.string();
+    o.trace = (dir / "trace.jsonl").string();
+    const int code = run_driver(o).exit_code;
+    RC_ASSERT(code == 0 || code == 4);  // 4: a step ended with inverted elements
+    for (const char* f : {"final.vtu", "trace.jsonl"}) {
+      std::ifstream in(dir / f, std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      bytes[k] += ss.str();
+    }
+  }
+  RC_ASSERT(bytes[0] == bytes[1]);
+}
