@@ -2,7 +2,8 @@
 # default run; label `slow`: the long campaign behind scripts/test.sh --fuzz).
 
   add_executable(fuzz_properties ${CMAKE_CURRENT_LIST_DIR}/properties.cpp)
-  target_link_libraries(fuzz_properties PRIVATE revmesh_remesh GTest::gtest_main rapidcheck)
+  target_link_libraries(fuzz_properties PRIVATE revmesh_remesh GTest::gtest_main rapidcheck
+    PkgConfig::GMP)
   target_include_directories(fuzz_properties PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(fuzz_properties PRIVATE REVMESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set(REVMESH_PROPERTY_CASES 300 CACHE STRING "RapidCheck cases per property in the default run")

@@ -3,6 +3,7 @@
 // Each property states one clause of SPEC section 3 over random meshes, deformations and
 // settings (generators.hpp). The default test run executes them with a fixed seed
 // (RC_PARAMS set by CTest); `scripts/test.sh --fuzz` runs the long campaign.
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
@@ -290,4 +291,84 @@ RC_GTEST_PROP(Runs, SameSeedSameBytes, ()) {
     }
   }
   RC_ASSERT(bytes[0] == bytes[1]);
+}
+
+// ---- predicates ---------------------------------------------------------------------
+
+namespace {
+// Independent exact evaluation: the determinant of the difference vectors in GMP
+// rationals (doubles convert exactly), expanded by the Leibniz formula.
+template <int N>
+int rational_det_sign(const std::array<std::array<double, N>, N + 1>& p) {
+  std::array<std::array<mpq_class, N>, N> a;
+  for (int i = 0; i < N; ++i)
+    for (int k = 0; k < N; ++k) a[i][k] = mpq_class(p[i + 1][k]) - mpq_class(p[0][k]);
+  std::array<int, N> perm;
+  for (int i = 0; i < N; ++i) perm[i] = i;
+  mpq_class det = 0;
+  do {
+    int inversions = 0;
+    for (int i = 0; i < N; ++i)
+      for (int j = i + 1; j < N; ++j) inversions += perm[i] > perm[j];
+    mpq_class term = inversions % 2 ? -1 : 1;
+    for (int i = 0; i < N; ++i) term *= a[i][perm[i]];
+    det += term;
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return sgn(det);
+}
+
+// A random point: on a coarse integer grid (exact degeneracies are common), a tiny
+// perturbation of one base point, or of huge / small magnitude.
+template <int N>
+std::array<double, N> adversarial_point(int style, const std::array<double, N>& base) {
+  std::array<double, N> p;
+  for (int k = 0; k < N; ++k) {
+    switch (style) {
+      case 0:
+        p[k] = *rc::gen::inRange(-3, 4);
+        break;
+      case 1:
+        p[k] = base[k] + std::ldexp(static_cast<double>(*rc::gen::inRange(-4, 5)), -52);
+        break;
+      case 2:
+        p[k] = std::ldexp(*rc::gen::inRange(-1000, 1001) / 7.0, *rc::gen::element(-200, 0, 200));
+        break;
+      default:
+        p[k] = *rc::gen::inRange(-1000000, 1000001) / 1048576.0;
+        break;
+    }
+  }
+  return p;
+}
+
+template <int N>
+void check_orientation_against_rationals() {
+  const int style = *rc::gen::inRange(0, 4);
+  std::array<double, N> base;
+  for (int k = 0; k < N; ++k) base[k] = *rc::gen::inRange(-8, 9) * 0.125 + 0.5;
+  std::array<std::array<double, N>, N + 1> p;
+  for (auto& q : p) q = adversarial_point<N>(style, base);
+  // Tiny perturbations only matter near a degenerate configuration: put the last point
+  // on the line / plane through the others, then perturb it.
+  if (style == 1 && *rc::gen::arbitrary<bool>()) {
+    for (int k = 0; k < N; ++k) p[N][k] = 2 * p[1][k] - p[0][k];
+    p[N][0] += std::ldexp(static_cast<double>(*rc::gen::inRange(-2, 3)), -52);
+  }
+  const double* ptr[N + 1];
+  for (int i = 0; i <= N; ++i) ptr[i] = p[i].data();
+  const int exact = rational_det_sign<N>(p);
+  RC_ASSERT(pred::orient<N>(ptr) == exact);
+  // An odd permutation (swap of the first two points) flips the sign.
+  std::swap(ptr[0], ptr[1]);
+  RC_ASSERT(pred::orient<N>(ptr) == -exact);
+  RC_TAG(exact == 0 ? "degenerate" : "generic");
+}
+}  // namespace
+
+RC_GTEST_PROP(Predicates, Orient2dAgreesWithRationalsAndIsAntisymmetric, ()) {
+  check_orientation_against_rationals<2>();
+}
+
+RC_GTEST_PROP(Predicates, Orient3dAgreesWithRationalsAndIsAntisymmetric, ()) {
+  check_orientation_against_rationals<3>();
 }

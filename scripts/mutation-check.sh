@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# Mutation check of the test suite: applies one deliberate bug at a time to a copy of the
+# committed source tree (git archive HEAD), rebuilds, runs the property tests (fuzz_properties, default seed and case
+# count), and reports whether they caught the bug. A mutant that survives is a hole in
+# the properties. Usage: scripts/mutation-check.sh [WORKDIR]   (default build-mutation/)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+src=$(pwd)
+work=${1:-$src/build-mutation}
+tree=$work/tree
+mkdir -p "$work"
+rm -rf "$tree"
+mkdir -p "$tree"
+# The committed tree (HEAD), without build directories or uncommitted work.
+git -C "$src" archive HEAD | tar xf - -C "$tree"
+cmake -S "$tree" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DREVMESH_BENCH=OFF >/dev/null
+
+# mutate FILE PYTHON-OLD PYTHON-NEW : replaces one exact snippet (fails if it is absent).
+mutate() {
+  /usr/bin/python3 - "$tree/$1" "$2" "$3" <<'EOF'
+import sys
+path, old, new = sys.argv[1:]
+text = open(path).read()
+if text.count(old) < 1:
+    sys.exit(f"mutation-check: snippet not found in {path}: {old!r}")
+open(path, "w").write(text.replace(old, new))
+EOF
+}
+
+run_props() {
+  cmake --build "$work/build" --target fuzz_properties -j "$(nproc)" >/dev/null
+  RC_PARAMS="seed=20261213 max_success=300 verbose_progress=0" \
+    "$work/build/fuzz_properties" >"$work/last.log" 2>&1
+}
+
+caught=0
+missed=0
+try() {  # try NAME : run the properties on the mutated tree, then restore it
+  local name=$1
+  if run_props; then
+    echo "MISSED  $name"
+    missed=$((missed + 1))
+  else
+    local failing
+    failing=$(grep -E '^\[  FAILED  \] [A-Za-z]+\.' "$work/last.log" | sed 's/\[  FAILED  \] //; s/ (.*//' | sort -u | tr '\n' ' ')
+    echo "CAUGHT  $name  by: $failing"
+    caught=$((caught + 1))
+  fi
+  git -C "$src" archive HEAD | tar xf - -C "$tree"
+}
+
+echo "baseline (no mutation):"
+if ! run_props; then
+  echo "the unmutated properties fail; see $work/last.log"
+  exit 1
+fi
+echo "  properties pass"
+
+mutate predicates/predicates.cpp \
+  "int orient2d(const double* a, const double* b, const double* c) {
+  return filtered::orient2d(a, b, c);" \
+  "int orient2d(const double* a, const double* b, const double* c) {
+  const double d = orient2d_double(a, b, c);
+  return (d > 0) - (d < 0);"
+mutate predicates/predicates.cpp \
+  "int orient3d(const double* a, const double* b, const double* c, const double* d) {
+  return filtered::orient3d(a, b, c, d);" \
+  "int orient3d(const double* a, const double* b, const double* c, const double* d) {
+  const double x = orient3d_double(a, b, c, d);
+  return (x > 0) - (x < 0);"
+try "orientation predicates made inexact (plain double sign)"
+
+mutate reference/mesh_impl.hpp \
+  "      case RecordKind::set_world:
+        for (int k = 0; k < D; ++k) world_[r.id][k] = data[k];" \
+  "      case RecordKind::set_world:
+        for (int k = 1; k < D; ++k) world_[r.id][k] = data[k];"
+try "undo does not restore the x coordinate of a world move"
+
+mutate reference/remesher.cpp \
+  "if (cfg_.control_mesh && pred::orient<D>(m_.corners(Space::material, e).data()) <= 0)" \
+  "if (false && cfg_.control_mesh && pred::orient<D>(m_.corners(Space::material, e).data()) <= 0)"
+mutate reference/op_smooth.cpp \
+  "      } else if (cfg_.control_mesh &&" \
+  "      } else if (false && cfg_.control_mesh &&"
+try "material-space validity check skipped in the acceptance rule and smoothing"
+
+mutate reference/op_smooth.cpp \
+  "  if (m_.is_boundary_vertex(v)) return Reason::boundary_vertex;" \
+  ""
+mutate reference/passes.cpp \
+  "    if (!m_.vertex_alive(v) || m_.is_boundary_vertex(v)) continue;" \
+  "    if (!m_.vertex_alive(v)) continue;"
+try "boundary vertices allowed to move in smoothing"
+
+echo "mutants: $caught caught, $missed missed"
+[ "$missed" -eq 0 ]
