@@ -34,6 +34,7 @@ pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 add_subdirectory(predicates)
 add_subdirectory(reference)
 add_subdirectory(invariants)
+include(cmake/install.cmake)
 
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

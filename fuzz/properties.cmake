@@ -6,7 +6,7 @@
     PkgConfig::GMP)
   target_include_directories(fuzz_properties PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(fuzz_properties PRIVATE REVMESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  set(REVMESH_PROPERTY_CASES 300 CACHE STRING "RapidCheck cases per property in the default run")
+  set(REVMESH_PROPERTY_CASES 1000 CACHE STRING "RapidCheck cases per property in the default run")
   set(REVMESH_CAMPAIGN_CASES 100000 CACHE STRING "RapidCheck cases per property in the campaign")
   add_test(NAME properties COMMAND fuzz_properties)
   set_tests_properties(properties PROPERTIES LABELS property TIMEOUT 900

@@ -8,7 +8,7 @@ target_link_libraries(revmesh_core PUBLIC revmesh_predicates Eigen3::Eigen PRIVA
 set_target_properties(revmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The revmesh command.
-add_executable(revmesh cli.cpp cmd_check.cpp cmd_generate.cpp experiment.cpp)
+add_executable(revmesh cli.cpp cmd_check.cpp cmd_generate.cpp experiment.cpp cmd_replay.cpp)
 # Where `revmesh experiment` finds scripts/plot_experiment.py (REVMESH_SCRIPTS overrides).
 target_compile_definitions(revmesh PRIVATE REVMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI11
@@ -16,7 +16,10 @@ target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI
 
 # The remesher: journal-driven operations, passes, deformations, the run driver.
 add_library(revmesh_remesh remesher.cpp passes.cpp op_flip.cpp op_contract.cpp op_insert.cpp
-  op_smooth.cpp deform.cpp trace.cpp run.cpp)
+  op_smooth.cpp deform.cpp trace.cpp run.cpp replay.cpp oracle.cpp)
 target_link_libraries(revmesh_remesh PUBLIC revmesh_invariants revmesh_core PRIVATE nlohmann_json::nlohmann_json)
+# include/revmesh/oracle.hpp, the oracle API, is included as <revmesh/oracle.hpp>.
+target_include_directories(revmesh_remesh PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(revmesh_remesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(revmesh PRIVATE revmesh_remesh)

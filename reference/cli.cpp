@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "reference/commands.hpp"
+#include "reference/replay.hpp"
 #include "reference/run.hpp"
 
 int main(int argc, char** argv) {
@@ -71,6 +72,14 @@ int main(int argc, char** argv) {
   x->add_option("name", experiment, "2d-stretch | 2d-compress | 2d-threshold")->required();
   x->add_option("--out", experiment_out, "output directory (default out/NAME)");
 
+  ReplayArgs replay;
+  auto* p = app.add_subcommand("replay", "validate a trace of operations line by line (I1-I5)");
+  p->add_option("--mesh", replay.mesh, "the mesh the trace starts from")->required();
+  p->add_option("--trace", replay.trace, "JSON Lines trace (SPEC section 8)")->required();
+  p->add_flag("--reverse", replay.reverse,
+              "undo every line at the end and compare with the start bit-for-bit");
+  p->add_flag("--json", replay.json, "machine-readable report");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -83,5 +92,6 @@ int main(int argc, char** argv) {
   if (g->parsed()) return cmd_generate(gen);
   if (r->parsed()) return cmd_run(run);
   if (x->parsed()) return cmd_experiment(experiment, experiment_out);
+  if (p->parsed()) return cmd_replay(replay);
   return kExitUsage;
 }

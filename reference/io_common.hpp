@@ -97,12 +97,12 @@ void check_for_write(const std::string& path, const RawMesh& m);
 inline void append_double(std::string& s, double x) {
   char b[32];
   auto r = std::to_chars(b, b + sizeof b, x);
-  s.append(b, r.ptr);
+  s.append(b, static_cast<std::size_t>(r.ptr - b));
 }
 inline void append_int(std::string& s, std::int64_t x) {
   char b[24];
   auto r = std::to_chars(b, b + sizeof b, x);
-  s.append(b, r.ptr);
+  s.append(b, static_cast<std::size_t>(r.ptr - b));
 }
 
 // Format back ends: parse a whole-file buffer / produce the whole file content.

@@ -508,6 +508,13 @@ class VtuReader {
       csum += cs[i];
     }
     need(hlen + static_cast<std::size_t>(csum));
+    // Deflate expands at most 1032:1: reject a header that claims more before allocating it.
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      std::uint64_t want = (i + 1 == cs.size()) ? nbytes - i * bs : bs;
+      if (want > 1032 * cs[i] + 64)
+        fail_array(a, "zlib block " + std::to_string(i) + " claims " + std::to_string(want) +
+                          " bytes from " + std::to_string(cs[i]) + " compressed bytes");
+    }
     std::string out(nbytes, '\0');
     std::size_t in_off = hlen, out_off = 0;
     for (std::size_t i = 0; i < cs.size(); ++i) {

@@ -28,3 +28,13 @@ set_tests_properties(interop_io PROPERTIES LABELS interop TIMEOUT 300)
 # revmesh check against an independent exact checker (scripts/independent_check.py).
 add_test(NAME interop_check_agreement COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/check_agreement.sh $<TARGET_FILE:revmesh> ${CMAKE_CURRENT_BINARY_DIR}/check_agreement)
 set_tests_properties(interop_check_agreement PROPERTIES LABELS interop TIMEOUT 600)
+
+# Trace replay (reference/replay.*), `revmesh replay` and the oracle API.
+revmesh_test(test_replay unit reference/test_replay.cpp)
+add_dependencies(test_replay revmesh)  # the command-line tests run the revmesh binary
+
+# The installed package: cmake --install into a fresh prefix, then build and run the
+# example consumer (docs/examples/consumer) against that prefix only.
+add_test(NAME interop_install_consumer
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/install_consumer.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(interop_install_consumer PROPERTIES LABELS interop TIMEOUT 900)

@@ -1,0 +1,624 @@
+// Replay of traces: see replay.hpp for the contract and docs/trace-format.md for the
+// format. The file is in three parts: reading one line into plain data (every mistake is
+// "unreadable"), applying it to the mesh through the journaled mutators, and judging the
+// result (check_operation, then the shape the op's name promises).
+#include "reference/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+
+#include "invariants/checker.hpp"
+#include "reference/convert.hpp"
+#include "reference/footprint.hpp"
+#include "reference/io.hpp"
+
+namespace revmesh {
+
+namespace {
+
+using nlohmann::json;
+
+// ---- reading ------------------------------------------------------------------------
+
+struct Unreadable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <int D>
+struct VertexEntry {
+  VId id = 0;
+  std::optional<Point<D>> world, material;
+};
+
+template <int D>
+struct TraceLine {
+  std::string op;
+  std::vector<Simplex<D>> remove, add;
+  std::vector<VertexEntry<D>> new_vertices, moved;
+};
+
+// A vertex id: a JSON integer in [0, 2^31 - 1).
+VId read_id(const json& j, const std::string& where) {
+  if (!j.is_number_integer()) throw Unreadable(where + ": a vertex id must be an integer");
+  if (j.is_number_unsigned()
+          ? j.get<std::uint64_t>() >= std::numeric_limits<VId>::max()
+          : (j.get<std::int64_t>() < 0 || j.get<std::int64_t>() >= std::numeric_limits<VId>::max()))
+    throw Unreadable(where + ": vertex id " + j.dump() + " is out of range");
+  return static_cast<VId>(j.get<std::int64_t>());
+}
+
+// D finite numbers. (JSON has no NaN or infinity; an overflowing literal like 1e999
+// parses to infinity and is refused here.)
+template <int D>
+Point<D> read_point(const json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != static_cast<std::size_t>(D))
+    throw Unreadable(where + ": expected an array of " + std::to_string(D) + " numbers");
+  Point<D> p;
+  for (int k = 0; k < D; ++k) {
+    if (!j[k].is_number()) throw Unreadable(where + ": coordinates must be numbers");
+    p[k] = j[k].get<double>();
+    if (!std::isfinite(p[k])) throw Unreadable(where + ": coordinate is not finite");
+  }
+  return p;
+}
+
+template <int D>
+std::vector<Simplex<D>> read_simplices(const json& obj, const char* key) {
+  std::vector<Simplex<D>> out;
+  if (!obj.contains(key)) return out;
+  const json& a = obj[key];
+  const std::string where = std::string("\"") + key + "\"";
+  if (!a.is_array()) throw Unreadable(where + " must be an array of elements");
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string w = where + "[" + std::to_string(i) + "]";
+    if (!a[i].is_array() || a[i].size() != static_cast<std::size_t>(D + 1))
+      throw Unreadable(w + ": an element is an array of " + std::to_string(D + 1) + " vertex ids");
+    Simplex<D> s;
+    for (int k = 0; k <= D; ++k) s[k] = read_id(a[i][k], w);
+    out.push_back(s);
+  }
+  return out;
+}
+
+template <int D>
+std::vector<VertexEntry<D>> read_vertices(const json& obj, const char* key, bool need_both) {
+  std::vector<VertexEntry<D>> out;
+  if (!obj.contains(key)) return out;
+  const json& a = obj[key];
+  const std::string where = std::string("\"") + key + "\"";
+  if (!a.is_array()) throw Unreadable(where + " must be an array of vertices");
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string w = where + "[" + std::to_string(i) + "]";
+    if (!a[i].is_object() || !a[i].contains("id"))
+      throw Unreadable(w + ": a vertex is an object with an \"id\"");
+    VertexEntry<D> v;
+    v.id = read_id(a[i]["id"], w + ".id");
+    for (const char* space : {"world", "material"}) {
+      if (!a[i].contains(space)) {
+        if (need_both) throw Unreadable(w + ": a new vertex needs \"world\" and \"material\"");
+        continue;
+      }
+      (std::string(space) == "world" ? v.world : v.material) =
+          read_point<D>(a[i][space], w + "." + space);
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+template <int D>
+TraceLine<D> read_line(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {  // syntax errors, and numbers that overflow
+    throw Unreadable(std::string("malformed JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw Unreadable("a trace line is a JSON object");
+  if (!j.contains("op") || !j["op"].is_string()) throw Unreadable("\"op\" must be a string");
+  TraceLine<D> t;
+  t.op = j["op"].get<std::string>();
+  t.remove = read_simplices<D>(j, "remove");
+  t.add = read_simplices<D>(j, "add");
+  t.new_vertices = read_vertices<D>(j, "new_vertices", true);
+  t.moved = read_vertices<D>(j, "moved", false);
+  return t;
+}
+
+// ---- small combinatorics ------------------------------------------------------------
+
+template <int D>
+std::vector<std::int64_t> ids_of(const Simplex<D>& s) {
+  return {s.begin(), s.end()};
+}
+
+template <class Array>
+std::string ids_text(const Array& a) {
+  std::string out = "(";
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (i) out += ' ';
+    out += std::to_string(a[i]);
+  }
+  return out + ")";
+}
+
+template <int D>
+bool has_repeat(const Simplex<D>& s) {
+  for (int i = 0; i <= D; ++i)
+    for (int j = i + 1; j <= D; ++j)
+      if (s[i] == s[j]) return true;
+  return false;
+}
+
+template <int D>
+bool holds(const Simplex<D>& s, VId v) {
+  return std::find(s.begin(), s.end(), v) != s.end();
+}
+
+// Parity (0 even, 1 odd) of the permutation taking a to b; both hold the same ids.
+template <int D>
+int permutation_parity(const Simplex<D>& a, const Simplex<D>& b) {
+  std::array<int, D + 1> pos;
+  for (int i = 0; i <= D; ++i)
+    pos[i] = static_cast<int>(std::find(b.begin(), b.end(), a[i]) - b.begin());
+  int inversions = 0;
+  for (int i = 0; i <= D; ++i)
+    for (int j = i + 1; j <= D; ++j) inversions += pos[i] > pos[j];
+  return inversions & 1;
+}
+
+template <int D>
+bool same_oriented(const Simplex<D>& a, const Simplex<D>& b) {
+  auto x = a, y = b;
+  std::sort(x.begin(), x.end());
+  std::sort(y.begin(), y.end());
+  return x == y && permutation_parity<D>(a, b) == 0;
+}
+
+// Sorted ids common to every simplex of ss.
+template <int D>
+std::vector<VId> common_vertices(const std::vector<Simplex<D>>& ss) {
+  if (ss.empty()) return {};
+  std::vector<VId> out(ss[0].begin(), ss[0].end());
+  std::sort(out.begin(), out.end());
+  for (const auto& s : ss)
+    out.erase(std::remove_if(out.begin(), out.end(), [&](VId v) { return !holds<D>(s, v); }),
+              out.end());
+  return out;
+}
+
+template <int D>
+std::vector<VId> all_vertices(const std::vector<Simplex<D>>& ss) {
+  std::vector<VId> out;
+  for (const auto& s : ss) out.insert(out.end(), s.begin(), s.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// ---- applying -----------------------------------------------------------------------
+
+// A failure of the trace's own claims (invariant "trace").
+ReplayLine trace_failure(const std::string& kind, std::vector<std::int64_t> vertices,
+                         const std::string& message) {
+  ReplayLine r;
+  r.ok = false;
+  r.invariant = "trace";
+  r.kind = kind;
+  r.vertices = std::move(vertices);
+  r.message = message;
+  return r;
+}
+
+// Ids beyond the mesh are unreadable: they cannot name anything (SPEC section 7).
+template <int D>
+void check_ranges(const Mesh<D>& m, const TraceLine<D>& t) {
+  int slots = m.vertex_slots();
+  auto in_range = [&](VId v, const char* what) {
+    if (v >= slots)
+      throw Unreadable(std::string(what) + " names vertex " + std::to_string(v) +
+                       ", but there are " + std::to_string(slots) + " vertex slots");
+  };
+  for (const auto& s : t.remove)
+    for (VId v : s) in_range(v, "\"remove\"");
+  for (const auto& nv : t.new_vertices) {
+    if (nv.id > slots)
+      throw Unreadable("new vertex id " + std::to_string(nv.id) +
+                       " skips ids: the next free id is " + std::to_string(slots));
+    slots = std::max(slots, nv.id + 1);
+  }
+  for (const auto& s : t.add)
+    for (VId v : s) in_range(v, "\"add\"");
+  for (const auto& mv : t.moved) in_range(mv.id, "\"moved\"");
+}
+
+// Every removed element must be in the mesh with the same orientation.
+template <int D>
+std::optional<ReplayLine> check_removed(const Mesh<D>& m, const TraceLine<D>& t) {
+  std::set<Simplex<D>> seen;
+  for (const auto& s : t.remove) {
+    if (has_repeat<D>(s))
+      return trace_failure("repeated_vertex", ids_of<D>(s),
+                           "removed element " + ids_text(s) + " repeats a vertex");
+    auto key = s;
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second)
+      return trace_failure("duplicate_element", ids_of<D>(s),
+                           "element " + ids_text(s) + " is removed twice");
+    const EId e = m.find_element(s);
+    if (e == kNone)
+      return trace_failure("no_such_element", ids_of<D>(s),
+                           "removed element " + ids_text(s) + " is not in the mesh");
+    if (permutation_parity<D>(s, m.element(e)) != 0) {
+      ReplayLine r = trace_failure("wrong_orientation", ids_of<D>(s),
+                                   "removed element " + ids_text(s) + " is stored as " +
+                                       ids_text(m.element(e)) + ", the opposite orientation");
+      r.elements = {e};
+      return r;
+    }
+  }
+  return std::nullopt;
+}
+
+// Removes each removed element; the vertices they held that are now in no element.
+template <int D>
+std::vector<VId> remove_elements(Mesh<D>& m, const TraceLine<D>& t) {
+  std::vector<VId> held;
+  for (const auto& s : t.remove) {
+    m.remove_element(m.find_element(s));
+    held.insert(held.end(), s.begin(), s.end());
+  }
+  std::sort(held.begin(), held.end());
+  held.erase(std::unique(held.begin(), held.end()), held.end());
+  held.erase(
+      std::remove_if(held.begin(), held.end(), [&](VId v) { return !m.incident(v).empty(); }),
+      held.end());
+  return held;
+}
+
+// Applies everything but the final vertex clean-up. Returns a failure, if any.
+template <int D>
+std::optional<ReplayLine> apply_line(Mesh<D>& m, const TraceLine<D>& t, bool deform,
+                                     std::vector<VId>& orphans) {
+  orphans = remove_elements(m, t);
+  for (const auto& nv : t.new_vertices) {
+    // A vertex that has just lost its last element dies first, so its id can be reused.
+    const auto o = std::find(orphans.begin(), orphans.end(), nv.id);
+    if (o != orphans.end()) {
+      m.remove_vertex(nv.id);
+      orphans.erase(o);
+    }
+    if (m.vertex_alive(nv.id))
+      return trace_failure("vertex_in_use", {nv.id},
+                           "new vertex " + std::to_string(nv.id) + " is already in use");
+    m.add_vertex_at(nv.id, *nv.world, *nv.material);
+  }
+  for (const auto& s : t.add) {
+    if (has_repeat<D>(s))
+      return trace_failure("repeated_vertex", ids_of<D>(s),
+                           "added element " + ids_text(s) + " repeats a vertex");
+    for (VId v : s)
+      if (!m.vertex_alive(v))
+        return trace_failure("dead_vertex", ids_of<D>(s),
+                             "added element " + ids_text(s) + " uses vertex " + std::to_string(v) +
+                                 ", which does not exist");
+    m.add_element(s);
+  }
+  for (const auto& mv : t.moved) {
+    if (!m.vertex_alive(mv.id))
+      return trace_failure("dead_vertex", {mv.id},
+                           "moved vertex " + std::to_string(mv.id) + " does not exist");
+    if (mv.material && deform && *mv.material != m.material(mv.id))
+      return trace_failure("material_changed", {mv.id},
+                           "a deformation moved vertex " + std::to_string(mv.id) +
+                               " in material space (deformations move world positions only)");
+    if (mv.world) m.set_world(mv.id, *mv.world);
+    if (mv.material && !deform) m.set_material(mv.id, *mv.material);
+  }
+  return std::nullopt;
+}
+
+// ---- judging the shape an op name promises ------------------------------------------
+
+// Contraction: one vertex g disappears, and every new element is a removed one with g
+// replaced by the same kept neighbour k.
+template <int D>
+std::string contraction_problem(const TraceLine<D>& t, const std::vector<VId>& died) {
+  if (!t.new_vertices.empty()) return "a contraction creates no vertex";
+  if (died.size() != 1)
+    return "a contraction removes exactly one vertex, this line removes " +
+           std::to_string(died.size());
+  const VId g = died[0];
+  // Try every neighbour k of g (a vertex sharing a removed element with it).
+  std::vector<Simplex<D>> star;
+  for (const auto& s : t.remove)
+    if (holds<D>(s, g)) star.push_back(s);
+  for (VId k : all_vertices<D>(star)) {
+    if (k == g) continue;
+    auto is_image = [&](const Simplex<D>& a) {
+      return std::any_of(star.begin(), star.end(), [&](Simplex<D> s) {
+        std::replace(s.begin(), s.end(), g, k);
+        return same_oriented<D>(s, a);
+      });
+    };
+    if (std::all_of(t.add.begin(), t.add.end(), is_image)) return "";
+  }
+  return "the new elements are not the removed ones with vertex " + std::to_string(g) +
+         " replaced by one kept neighbour";
+}
+
+// "" if t has the shape of op, else why not. `died` are the vertices the line removed.
+template <int D>
+std::string shape_problem(const TraceLine<D>& t, const std::vector<VId>& died) {
+  const std::string& op = t.op;
+  const std::size_t nr = t.remove.size(), na = t.add.size();
+  auto counts = [&](std::size_t r, std::size_t a) {
+    return nr == r && na == a
+               ? std::string()
+               : op + " removes " + std::to_string(r) + " and adds " + std::to_string(a) +
+                     " elements, not " + std::to_string(nr) + " and " + std::to_string(na);
+  };
+  auto same_vertex_sets = [&] { return all_vertices<D>(t.remove) == all_vertices<D>(t.add); };
+  auto none_holds_both = [&](const std::vector<Simplex<D>>& ss, VId a, VId b) {
+    return std::none_of(ss.begin(), ss.end(),
+                        [&](const Simplex<D>& s) { return holds<D>(s, a) && holds<D>(s, b); });
+  };
+  const bool three_d_op = op == "flip23" || op == "flip32" || op == "flip22" || op == "flip44" ||
+                          op == "edge_removal" || op == "multi_face_removal";
+  if (op == "flip" && D != 2) return "flip is the 2D edge flip; 3D flips are flip23, flip32, ...";
+  if (three_d_op && D != 3) return op + " is a 3D operation";
+  const bool topological = op == "flip" || three_d_op;
+  if (topological && (!t.new_vertices.empty() || !t.moved.empty()))
+    return op + " neither creates nor moves vertices";
+
+  if (op == "flip") {
+    // Two triangles on the edge (a, b) become two on the other diagonal (c, d).
+    if (auto c = counts(2, 2); !c.empty()) return c;
+    const auto ab = common_vertices<D>(t.remove);
+    const auto cd = common_vertices<D>(t.add);
+    if (ab.size() != 2 || cd.size() != 2 || !same_vertex_sets() ||
+        !none_holds_both(t.add, ab[0], ab[1]))
+      return "the new triangles must share the other diagonal of the removed pair's quad";
+  } else if (op == "flip23" || op == "flip32") {
+    // 2-3: two tets on the face (a, b, c) with apexes p, q become three around edge p-q.
+    const bool f23 = op == "flip23";
+    if (auto c = f23 ? counts(2, 3) : counts(3, 2); !c.empty()) return c;
+    const auto& two = f23 ? t.remove : t.add;
+    const auto& three = f23 ? t.add : t.remove;
+    const auto face = common_vertices<D>(two);
+    const auto edge = common_vertices<D>(three);
+    if (face.size() != 3 || edge.size() != 2 || !same_vertex_sets() ||
+        std::find(face.begin(), face.end(), edge[0]) != face.end() ||
+        std::find(face.begin(), face.end(), edge[1]) != face.end() ||
+        all_vertices<D>(three).size() != 5)
+      return "a 2-3 flip turns two tetrahedra on a face into three around the edge between "
+             "their apexes";
+  } else if (op == "flip22") {
+    if (auto c = counts(2, 2); !c.empty()) return c;
+    const auto f_before = common_vertices<D>(t.remove), f_after = common_vertices<D>(t.add);
+    if (f_before.size() != 3 || f_after.size() != 3 || f_before == f_after || !same_vertex_sets())
+      return "a 2-2 flip turns two tetrahedra on a face into two on another face of the same "
+             "five vertices";
+  } else if (op == "flip44") {
+    if (auto c = counts(4, 4); !c.empty()) return c;
+    const auto e1 = common_vertices<D>(t.remove), e2 = common_vertices<D>(t.add);
+    if (e1.size() != 2 || e2.size() != 2 || e1 == e2 || !same_vertex_sets() ||
+        all_vertices<D>(t.add).size() != 6 || !none_holds_both(t.add, e1[0], e1[1]))
+      return "a 4-4 flip turns four tetrahedra around one edge into four around another";
+  } else if (op == "edge_removal") {
+    const auto e = common_vertices<D>(t.remove);
+    if (nr < 3 || e.size() != 2)
+      return "edge removal removes the n >= 3 tetrahedra around one edge";
+    if (na != 2 * nr - 4) return counts(nr, 2 * nr - 4);
+    if (!none_holds_both(t.add, e[0], e[1]))
+      return "no new tetrahedron may contain the removed edge";
+    if (!same_vertex_sets()) return "edge removal uses the vertices of the edge's ring only";
+  } else if (op == "multi_face_removal") {
+    // 2m tets on m faces sandwiched between a and b become m + 2 around the edge a-b.
+    if (nr < 4 || nr % 2 != 0)
+      return "multi-face removal removes an even number (>= 4) of tetrahedra";
+    if (na != nr / 2 + 2) return counts(nr, nr / 2 + 2);
+    const auto e = common_vertices<D>(t.add);
+    if (e.size() != 2 || !none_holds_both(t.remove, e[0], e[1]) || !same_vertex_sets())
+      return "multi-face removal adds the tetrahedra around a new edge between two apexes";
+  } else if (op == "contraction") {
+    return contraction_problem(t, died);
+  } else if (op == "insertion") {
+    if (t.new_vertices.size() != 1) return "an insertion creates exactly one vertex";
+    const VId p = t.new_vertices[0].id;
+    if (nr == 0 || na == 0) return "an insertion replaces a cavity of elements";
+    for (const auto& s : t.add)
+      if (!holds<D>(s, p)) return "new element " + ids_text(s) + " does not hold the new vertex";
+  } else if (op == "smoothing" || op == "deform") {
+    if (nr || na || !t.new_vertices.empty()) return op + " only moves vertices";
+  }
+  return "";
+}
+
+// ---- one line -----------------------------------------------------------------------
+
+const std::vector<std::string>& known_ops() {
+  static const std::vector<std::string> ops = {"flip",
+                                               "flip23",
+                                               "flip32",
+                                               "flip22",
+                                               "flip44",
+                                               "edge_removal",
+                                               "multi_face_removal",
+                                               "contraction",
+                                               "insertion",
+                                               "smoothing",
+                                               "deform"};
+  return ops;
+}
+
+ReplayLine from_violation(const Violation& v) {
+  ReplayLine r;
+  r.ok = false;
+  r.invariant = invariant_name(v.invariant);
+  r.kind = v.kind;
+  r.elements = v.elements;
+  r.vertices = v.vertices;
+  r.message = v.message;
+  return r;
+}
+
+// Judges an applied line; returns the failure or an ok result.
+template <int D>
+ReplayLine judge_line(const Mesh<D>& m, const TraceLine<D>& t, std::size_t mark,
+                      const std::vector<VId>& died, const ReplayOptions& opt) {
+  for (const auto& nv : t.new_vertices)
+    if (m.incident(nv.id).empty())
+      return trace_failure("isolated_new_vertex", {nv.id},
+                           "new vertex " + std::to_string(nv.id) + " is in no element");
+  if (t.op != "deform") {
+    CheckOptions copt;
+    copt.max_examples = opt.max_examples;
+    const CheckReport rep = check_operation(m, footprint_since(m, mark), copt);
+    if (!rep.ok()) {
+      ReplayLine r = from_violation(rep.violations.front());
+      for (const auto& v : rep.violations)
+        r.all.push_back(std::string(invariant_name(v.invariant)) + " " + v.kind + ": " + v.message);
+      return r;
+    }
+  }
+  ReplayLine r;
+  if (const std::string why = shape_problem<D>(t, died); !why.empty())
+    return trace_failure("op_shape", {}, why);
+  if (std::find(known_ops().begin(), known_ops().end(), t.op) == known_ops().end()) {
+    r.kind = "unknown_op";
+    r.message = "op \"" + t.op + "\" is not a SPEC name; checked as a generic re-tessellation";
+  }
+  return r;
+}
+
+template <int D>
+ReplayLine replay_line(Mesh<D>& m, const std::string& text, const ReplayOptions& opt) {
+  TraceLine<D> t;
+  try {
+    t = read_line<D>(text);
+    check_ranges(m, t);
+  } catch (const Unreadable& e) {
+    ReplayLine r;
+    r.ok = false;
+    r.op = t.op;
+    r.invariant = "unreadable";
+    r.kind = "unreadable";
+    r.message = e.what();
+    return r;
+  }
+  const bool deform = t.op == "deform";
+  if (auto bad = check_removed(m, t)) {
+    bad->op = t.op;
+    return *bad;
+  }
+  const std::size_t mark = m.mark();
+  std::vector<VId> orphans;
+  std::optional<ReplayLine> bad = apply_line(m, t, deform, orphans);
+  // Vertices of removed elements now in no element die (revmesh does the same); their
+  // ids may be reused by later lines.
+  std::vector<VId> died;
+  if (!bad) {
+    for (VId v : orphans)
+      if (m.vertex_alive(v) && m.incident(v).empty()) m.remove_vertex(v), died.push_back(v);
+    for (const auto& nv : t.new_vertices)  // an id that died and was reborn also died
+      if (std::find(orphans.begin(), orphans.end(), nv.id) == orphans.end() &&
+          std::any_of(t.remove.begin(), t.remove.end(),
+                      [&](const Simplex<D>& s) { return holds<D>(s, nv.id); }))
+        died.push_back(nv.id);
+    bad = judge_line(m, t, mark, died, opt);
+    if (bad->ok) {
+      bad->op = t.op;
+      return *bad;
+    }
+  }
+  m.undo_to(mark);  // a failing line leaves no trace
+  bad->op = t.op;
+  return *bad;
+}
+
+}  // namespace
+
+template <int D>
+ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt) {
+  ReplayReport rep;
+  rep.dimension = D;
+  if (opt.check_start) {
+    CheckOptions copt;
+    copt.world = false;  // a start deformed in world space is fine; material must be valid
+    copt.max_examples = opt.max_examples;
+    const CheckReport start = check_mesh(m, copt);
+    if (!start.ok()) {
+      rep.start_invalid = true;
+      ReplayLine r = from_violation(start.violations.front());
+      r.message = "the starting mesh is invalid: " + r.message;
+      rep.results.push_back(r);
+      rep.first_failure = 0;
+      return rep;
+    }
+  }
+  const Mesh<D> start = m;
+  const std::size_t start_mark = m.mark();
+  std::string text;
+  while (std::getline(trace, text)) {
+    ++rep.lines_read;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (text.find_first_not_of(" \t") == std::string::npos) continue;  // blank line
+    ReplayLine r = replay_line(m, text, opt);
+    r.line = rep.lines_read;
+    rep.results.push_back(std::move(r));
+    if (!rep.results.back().ok) {
+      rep.first_failure = rep.results.size() - 1;
+      break;
+    }
+  }
+  if (opt.reverse) {
+    m.undo_to(start_mark);
+    rep.reversed = true;
+    rep.restore_difference = m.first_difference(start);
+    rep.restored = rep.restore_difference.empty();
+  }
+  return rep;
+}
+
+namespace {
+ReplayReport unreadable_file(const std::string& message) {
+  ReplayReport rep;
+  ReplayLine r;
+  r.ok = false;
+  r.invariant = "unreadable";
+  r.kind = "unreadable";
+  r.message = message;
+  rep.results.push_back(r);
+  rep.first_failure = 0;
+  return rep;
+}
+}  // namespace
+
+ReplayReport replay_files(const std::string& mesh_path, const std::string& trace_path,
+                          const ReplayOptions& opt) {
+  io::RawMesh raw;
+  try {
+    raw = io::read_mesh(mesh_path);
+  } catch (const io::IoError& e) {
+    return unreadable_file(e.what());
+  }
+  std::ifstream trace(trace_path, std::ios::binary);
+  if (!trace) return unreadable_file(trace_path + ": cannot open the trace");
+  if (raw.dim == 2) {
+    Mesh<2> m = to_mesh<2>(raw);
+    return replay(m, trace, opt);
+  }
+  Mesh<3> m = to_mesh<3>(raw);
+  return replay(m, trace, opt);
+}
+
+template ReplayReport replay<2>(Mesh<2>&, std::istream&, const ReplayOptions&);
+template ReplayReport replay<3>(Mesh<3>&, std::istream&, const ReplayOptions&);
+
+}  // namespace revmesh

@@ -1,0 +1,90 @@
+// Replay of a trace (SPEC section 8; docs/trace-format.md): validates, line by line, a
+// sequence of operations written by revmesh or by any other implementation.
+//
+// For each line: parse it (anything malformed is "unreadable", exit 2); check that every
+// removed element exists as an oriented simplex; apply the line to the mesh through its
+// journaled mutators (remove, create new vertices, add, move; then vertices of removed
+// elements left in no element die); then judge it: the line's footprint must pass
+// check_operation (I1, I2 for new elements, I3 locally, I4: same exact measure and same
+// region boundary in both spaces) and the shape its op name promises (a flip23 really is
+// 2 -> 3 around the apexes' edge, a contraction really merges one vertex into a
+// neighbour, ...). `deform` lines are deformations, not remeshing: they may move any
+// vertex in world space and may invert elements, but never change material positions.
+// Replay stops at the first failing line, which is undone; with `reverse`, every line
+// is undone and the mesh compared bit-for-bit with the start (I5).
+#pragma once
+
+#include <cstdint>
+#include <istream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "reference/mesh.hpp"
+
+namespace revmesh {
+
+// The judgement of one trace line.
+struct ReplayLine {
+  std::size_t line = 0;  // 1-based line number in the trace file
+  std::string op;        // the line's "op" (empty if unreadable before it was known)
+  bool ok = true;
+  // Failure: "I1".."I4", "trace" (the line does not describe what it claims, e.g. no such
+  // element or the wrong shape for its op) or "unreadable" (malformed JSON or values).
+  // Success with a note: "" and kind "unknown_op".
+  std::string invariant;
+  std::string kind;  // e.g. "no_such_element", "wrong_orientation", "region_boundary_changed"
+  std::vector<std::int64_t> elements;  // element ids of the mesh, where relevant
+  std::vector<std::int64_t> vertices;  // vertex ids of the trace, where relevant
+  std::string message;
+  // Every violation found on a failing line, as "I4 kind: message" (the first is the
+  // headline above).
+  std::vector<std::string> all;
+};
+
+struct ReplayOptions {
+  bool reverse = false;          // undo every line at the end and compare with the start
+  std::size_t max_examples = 5;  // violations kept per kind by the checker
+  bool check_start = true;       // check the starting mesh (I1, I3) before the first line
+};
+
+struct ReplayReport {
+  int dimension = 0;
+  std::size_t lines_read = 0;       // trace lines looked at (blank lines included)
+  std::vector<ReplayLine> results;  // one per non-blank line judged, in order
+  // Index into results of the first failing line; absent if every line is valid.
+  std::optional<std::size_t> first_failure;
+  bool reversed = false;           // reverse was requested and performed
+  bool restored = false;           // ... and the mesh equals the start bit-for-bit
+  std::string restore_difference;  // first difference if not restored
+  // A failure of the starting mesh itself (line 0): invalid before any line.
+  bool start_invalid = false;
+
+  bool ok() const { return !first_failure && !start_invalid && (!reversed || restored); }
+  bool unreadable() const {
+    return first_failure && results[*first_failure].invariant == "unreadable";
+  }
+  const ReplayLine* failure() const { return first_failure ? &results[*first_failure] : nullptr; }
+  // 0 all valid (and restored with reverse), 1 a line failed or no restore, 2 unreadable.
+  int exit_code() const { return unreadable() ? 2 : ok() ? 0 : 1; }
+};
+
+// Replays trace against m (which it changes: after the call m is the mesh after the
+// last valid line, or the start again with reverse). Never throws for bad traces.
+template <int D>
+ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt = {});
+
+// Reads the mesh (any format io::read_mesh knows) and the trace file and replays.
+// Unreadable files become an unreadable failure at line 0 (exit 2), never an exception.
+ReplayReport replay_files(const std::string& mesh_path, const std::string& trace_path,
+                          const ReplayOptions& opt = {});
+
+// `revmesh replay --mesh FILE --trace FILE [--reverse] [--json]` (reference/cmd_replay.cpp).
+struct ReplayArgs {
+  std::string mesh, trace;
+  bool reverse = false;
+  bool json = false;
+};
+int cmd_replay(const ReplayArgs& a);
+
+}  // namespace revmesh

@@ -1,0 +1,446 @@
+// Replay of traces (reference/replay.*, docs/trace-format.md): hand-written traces for
+// the classic valid and invalid operations, each asserting the classification and the
+// line number; every valid one also replayed with reverse (I5). Then revmesh's own runs
+// replay cleanly, the command line's exit codes and output, and the oracle API.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fixtures.hpp"
+#include "reference/convert.hpp"
+#include "reference/generate.hpp"
+#include "reference/io.hpp"
+#include "reference/replay.hpp"
+#include "reference/run.hpp"
+#include "revmesh/oracle.hpp"
+
+using namespace revmesh;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  fs::path d = fs::path(REVMESH_BINARY_DIR) / "test_replay" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Two unit squares side by side, each cut along its rising diagonal:
+//
+//   3-----4-----5
+//   |   / |   / |      triangles (0 1 4) (0 4 3) (1 2 5) (1 5 4)
+//   | /   | /   |
+//   0-----1-----2
+Mesh<2> two_squares() {
+  return fixtures::make<2>({{0, 0}, {1, 0}, {2, 0}, {0, 1}, {1, 1}, {2, 1}},
+                           {{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}});
+}
+
+// Replays `trace` on a copy of m, and again with reverse (which must restore m).
+template <int D>
+ReplayReport replay_text(const Mesh<D>& m, const std::string& trace) {
+  Mesh<D> forward = m, backward = m;
+  std::istringstream in(trace), in2(trace);
+  ReplayReport rep = replay(forward, in, {});
+  ReplayOptions rev;
+  rev.reverse = true;
+  const ReplayReport back = replay(backward, in2, rev);
+  EXPECT_TRUE(back.reversed);
+  EXPECT_TRUE(back.restored) << back.restore_difference;
+  EXPECT_TRUE(backward.identical(m)) << backward.first_difference(m);
+  EXPECT_EQ(back.exit_code() == 2, rep.exit_code() == 2);
+  return rep;
+}
+
+// The failing line's classification, for EXPECTs.
+std::string headline(const ReplayReport& r) {
+  if (!r.failure()) return "(no failure)";
+  const ReplayLine& f = *r.failure();
+  return std::to_string(f.line) + " " + f.invariant + " " + f.kind;
+}
+
+bool mentions(const ReplayReport& r, const std::string& kind) {
+  if (!r.failure()) return false;
+  if (r.failure()->kind == kind) return true;
+  for (const auto& a : r.failure()->all)
+    if (a.find(" " + kind + ":") != std::string::npos) return true;
+  return false;
+}
+
+const char* kFlipSequence = R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,3]]})"
+                            "\n"
+                            R"({"op":"flip","remove":[[1,2,5],[1,5,4]],"add":[[1,2,4],[2,5,4]]})"
+                            "\n"
+                            R"({"op":"flip","remove":[[0,1,3],[1,4,3]],"add":[[0,1,4],[0,4,3]]})"
+                            "\n";
+
+}  // namespace
+
+// ---- 2D -----------------------------------------------------------------------------
+
+TEST(Replay2D, ValidFlipSequence) {
+  const Mesh<2> m = two_squares();
+  const ReplayReport r = replay_text(m, kFlipSequence);
+  EXPECT_TRUE(r.ok()) << headline(r);
+  EXPECT_EQ(r.exit_code(), 0);
+  ASSERT_EQ(r.results.size(), 3u);
+  EXPECT_EQ(r.results[2].line, 3u);
+  EXPECT_EQ(r.results[0].op, "flip");
+}
+
+TEST(Replay2D, FlipIntoNonConvexQuadIsInverted) {
+  // Quad 0 1 2 3 is reflex at 0: the diagonal 1-3 passes outside it. The flip keeps the
+  // exact signed area (0.5 + 0.25 = -0.25 + 1) and the boundary; only orientation sees it.
+  //        2
+  //   3   /|
+  //    \ / |          (0 1 2) (0 2 3)  ->  (0 1 3) inverted, (1 2 3)
+  //     0--1
+  const Mesh<2> m = fixtures::make<2>({{0, 0}, {1, 0}, {1, 1}, {-1, -0.5}}, {{0, 1, 2}, {0, 2, 3}});
+  const std::string trace =
+      R"({"op":"deform","remove":[],"add":[],"moved":[{"id":3,"world":[-1,-0.625],"material":[-1,-0.5]}]})"
+      "\n"
+      R"({"op":"flip","remove":[[0,1,2],[0,2,3]],"add":[[0,1,3],[1,2,3]]})"
+      "\n";
+  const ReplayReport r = replay_text(m, trace);
+  EXPECT_EQ(headline(r), "2 I1 inverted_material");
+  EXPECT_TRUE(mentions(r, "inverted_world"));
+  EXPECT_EQ(r.exit_code(), 1);
+  EXPECT_EQ(r.results.size(), 2u);
+}
+
+TEST(Replay2D, InsertionNotCoveringTheCavity) {
+  // New vertex 6 at the centre of the left square; the fan misses triangle (3 0 6).
+  const ReplayReport r = replay_text(
+      two_squares(),
+      std::string(kFlipSequence) +
+          R"({"op":"insertion","remove":[[0,1,4],[0,4,3]],"add":[[0,1,6],[1,4,6],[4,3,6]],)"
+          R"("new_vertices":[{"id":6,"world":[0.5,0.5],"material":[0.5,0.5]}]})"
+          "\n");
+  EXPECT_EQ(headline(r), "4 I4 measure_changed_world");
+  EXPECT_TRUE(mentions(r, "measure_changed_material"));
+}
+
+TEST(Replay2D, ValidInsertionReusesADeadId) {
+  // Line 1 contracts 1 into 0 along the bottom (vertex 1 dies); line 2 inserts a new
+  // vertex into (0 4 3) and may reuse the dead id 1. An id beyond the next free slot is
+  // unreadable, an id in use is not a new vertex.
+  const std::string contract =
+      R"({"op":"contraction","remove":[[0,1,4],[1,2,5],[1,5,4]],"add":[[0,2,5],[0,5,4]]})"
+      "\n";
+  const std::string insert =
+      R"({"op":"insertion","remove":[[0,4,3]],"add":[[0,4,1],[4,3,1],[3,0,1]],)"
+      R"("new_vertices":[{"id":1,"world":[0.3333333333333333,0.6666666666666666],)"
+      R"("material":[0.3333333333333333,0.6666666666666666]}]})"
+      "\n";
+  const ReplayReport ok = replay_text(two_squares(), contract + insert);
+  EXPECT_TRUE(ok.ok()) << headline(ok) << " " << (ok.failure() ? ok.failure()->message : "");
+  const std::string far = R"({"op":"insertion","remove":[[0,4,3]],"add":[[0,4,9],[4,3,9],[3,0,9]],)"
+                          R"("new_vertices":[{"id":9,"world":[0.25,0.5],"material":[0.25,0.5]}]})"
+                          "\n";
+  const ReplayReport skip = replay_text(two_squares(), contract + far);
+  EXPECT_EQ(headline(skip), "2 unreadable unreadable");
+  EXPECT_EQ(skip.exit_code(), 2);
+  const ReplayReport in_use = replay_text(two_squares(), insert);  // 1 is still alive
+  EXPECT_EQ(headline(in_use), "1 trace vertex_in_use");
+}
+
+TEST(Replay2D, RemovalOfAMissingElement) {
+  const ReplayReport r = replay_text(
+      two_squares(), R"({"op":"flip","remove":[[0,1,3],[1,4,3]],"add":[[0,1,4],[0,4,3]]})"
+                     "\n");
+  EXPECT_EQ(headline(r), "1 trace no_such_element");
+  EXPECT_EQ(r.failure()->vertices, (std::vector<std::int64_t>{0, 1, 3}));
+}
+
+TEST(Replay2D, RemovalWithTheWrongOrientation) {
+  // (1 4 0) is an even permutation of (0 1 4): fine. (0 4 1) is the other orientation.
+  const std::string even = R"({"op":"flip","remove":[[1,4,0],[3,0,4]],"add":[[0,1,3],[1,4,3]]})"
+                           "\n";
+  EXPECT_TRUE(replay_text(two_squares(), even).ok());
+  const ReplayReport r = replay_text(
+      two_squares(), std::string(kFlipSequence) +
+                         R"({"op":"flip","remove":[[0,4,1],[0,4,3]],"add":[[0,1,3],[1,4,3]]})"
+                         "\n");
+  EXPECT_EQ(headline(r), "4 trace wrong_orientation");
+}
+
+TEST(Replay2D, ContractionCollapsingACorner) {
+  // Merging corner 0 into 1 cuts the corner off the domain: area and boundary change.
+  const ReplayReport r = replay_text(
+      two_squares(), R"({"op":"contraction","remove":[[0,1,4],[0,4,3]],"add":[[1,4,3]]})"
+                     "\n");
+  ASSERT_TRUE(r.failure());
+  EXPECT_EQ(r.failure()->line, 1u);
+  EXPECT_EQ(r.failure()->invariant, "I4");
+  EXPECT_TRUE(mentions(r, "boundary_changed")) << headline(r);
+}
+
+TEST(Replay2D, ContractionMovingABoundaryVertexInside) {
+  // Merging boundary vertex 1 into 4 (the top) along the interior edge 1-4: the
+  // re-attached triangles are positive, but the bottom edge 0-2 is no longer covered.
+  const ReplayReport r2 = replay_text(
+      two_squares(), R"({"op":"contraction","remove":[[0,1,4],[1,2,5],[1,5,4]],"add":[[4,2,5]]})"
+                     "\n");
+  ASSERT_TRUE(r2.failure());
+  EXPECT_EQ(r2.failure()->invariant, "I4") << headline(r2);
+}
+
+TEST(Replay2D, ValidContractionAlongAStraightBoundary) {
+  // 1 lies exactly on the straight bottom edge 0-2: merging it into 0 keeps the domain.
+  const ReplayReport r = replay_text(
+      two_squares(),
+      R"({"op":"contraction","remove":[[0,1,4],[1,2,5],[1,5,4]],"add":[[0,2,5],[0,5,4]]})"
+      "\n");
+  EXPECT_TRUE(r.ok()) << headline(r) << " " << (r.failure() ? r.failure()->message : "");
+  // The same elements under the wrong name.
+  const ReplayReport named =
+      replay_text(two_squares(),
+                  R"({"op":"insertion","remove":[[0,1,4],[1,2,5],[1,5,4]],"add":[[0,2,5],[0,5,4]]})"
+                  "\n");
+  EXPECT_EQ(headline(named), "1 trace op_shape");
+}
+
+TEST(Replay2D, SmoothingInteriorAndBoundaryVertices) {
+  const Mesh<2> fan = fixtures::fan(6);
+  EXPECT_TRUE(replay_text(fan,
+                          R"({"op":"smoothing","remove":[],"add":[],)"
+                          R"("moved":[{"id":0,"world":[0.125,0.0625],"material":[0.125,0.0625]}]})"
+                          "\n")
+                  .ok());
+  const ReplayReport r =
+      replay_text(fan, R"({"op":"smoothing","remove":[],"add":[],)"
+                       R"("moved":[{"id":1,"world":[0.75,0],"material":[0.75,0]}]})"
+                       "\n");
+  ASSERT_TRUE(r.failure());
+  EXPECT_EQ(r.failure()->invariant, "I4");
+  EXPECT_TRUE(mentions(r, "boundary_vertex_moved")) << headline(r);
+}
+
+TEST(Replay2D, DeformLines) {
+  // A deformation may move boundary vertices and even invert elements; it never changes
+  // material positions.
+  const std::string stretch =
+      R"({"op":"deform","remove":[],"add":[],"moved":[{"id":5,"world":[2.5,1.25],"material":[2,1]}]})"
+      "\n"
+      R"({"op":"deform","remove":[],"add":[],"moved":[{"id":4,"world":[3,-1]}]})"
+      "\n";
+  const ReplayReport ok = replay_text(two_squares(), stretch);
+  EXPECT_TRUE(ok.ok()) << headline(ok);
+  const ReplayReport bad = replay_text(
+      two_squares(),
+      stretch +
+          R"({"op":"deform","remove":[],"add":[],"moved":[{"id":5,"world":[2,1],"material":[2.5,1]}]})"
+          "\n");
+  EXPECT_EQ(headline(bad), "3 trace material_changed");
+  // A flip under a deform name is not a deformation.
+  const ReplayReport named = replay_text(
+      two_squares(), R"({"op":"deform","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,3]]})"
+                     "\n");
+  EXPECT_EQ(headline(named), "1 trace op_shape");
+}
+
+TEST(Replay2D, UnknownOpIsANoteNotAFailure) {
+  const ReplayReport r = replay_text(
+      two_squares(), R"({"op":"my_flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,3]]})"
+                     "\n");
+  EXPECT_TRUE(r.ok());
+  ASSERT_EQ(r.results.size(), 1u);
+  EXPECT_EQ(r.results[0].kind, "unknown_op");
+}
+
+TEST(Replay2D, UnreadableLinesNameTheLine) {
+  const std::vector<std::string> bad = {
+      R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,3]])",     // truncated
+      R"({"op":"flip","remove":[[0,1,4.0],[0,4,3]],"add":[[0,1,3],[1,4,3]]})",  // float id
+      R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,"3"]]})",  // string id
+      R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,-3]]})",   // negative
+      R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,99]]})",   // no such id
+      R"({"op":"flip","remove":[[0,1,4],[0,4]],"add":[[0,1,3],[1,4,3]]})",      // short
+      R"({"op":"smoothing","remove":[],"add":[],"moved":[{"id":4,"world":[1e999,0]}]})",
+      R"({"op":"smoothing","remove":[],"add":[],"moved":[{"id":4,"world":[NaN,0]}]})",
+      R"({"op":"smoothing","remove":[],"add":[],"moved":[{"id":4,"world":[1,0,0]}]})",
+      R"({"op":7,"remove":[],"add":[]})",
+      R"(["flip"])",
+  };
+  for (const auto& line : bad) {
+    const ReplayReport r =
+        replay_text(two_squares(), std::string(kFlipSequence) + "\n" + line + "\n");
+    EXPECT_EQ(headline(r), "5 unreadable unreadable") << line;  // blank line 4 is skipped
+    EXPECT_EQ(r.exit_code(), 2) << line;
+  }
+}
+
+// ---- 3D -----------------------------------------------------------------------------
+
+TEST(Replay3D, Flip23Then32RoundTrip) {
+  // Two tetrahedra on face (0 1 2), apexes 3 above and 4 below; segment 3-4 crosses the
+  // face at (0.25, 0.25, 0), so the pair is convex and 2-3 flips to three tetrahedra
+  // around edge 3-4; the 3-2 flip brings the two back.
+  const Mesh<3> m = fixtures::two_on_face();
+  const std::string trace =
+      R"({"op":"flip23","remove":[[0,1,2,3],[0,2,1,4]],"add":[[0,1,4,3],[1,2,4,3],[2,0,4,3]]})"
+      "\n"
+      R"({"op":"flip32","remove":[[0,1,4,3],[1,2,4,3],[2,0,4,3]],"add":[[0,1,2,3],[0,2,1,4]]})"
+      "\n";
+  const ReplayReport r = replay_text(m, trace);
+  EXPECT_TRUE(r.ok()) << headline(r) << " " << (r.failure() ? r.failure()->message : "");
+  EXPECT_EQ(r.results.size(), 2u);
+  // The 2-3 flip under the 2D name, and as a 3-2 flip, are the wrong shape.
+  const std::string first = trace.substr(0, trace.find('\n') + 1);
+  EXPECT_EQ(headline(replay_text(m, "{\"op\":\"flip\"" + first.substr(first.find(',')))),
+            "1 trace op_shape");
+  EXPECT_EQ(headline(replay_text(m, "{\"op\":\"flip32\"" + first.substr(first.find(',')))),
+            "1 trace op_shape");
+}
+
+TEST(Replay3D, Flip23WhoseNewEdgeMissesTheFace) {
+  // Apex 4 far to the side: segment 3-4 meets the plane z = 0 at (1.1, 1.1, 0), outside
+  // triangle (0 1 2). One of the three new tetrahedra is inverted.
+  const Mesh<3> m = fixtures::make<3>({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, 1}, {2, 2, -1}},
+                                      {{0, 1, 2, 3}, {0, 2, 1, 4}});
+  const ReplayReport r = replay_text(
+      m, R"({"op":"flip23","remove":[[0,1,2,3],[0,2,1,4]],"add":[[0,1,4,3],[1,2,4,3],[2,0,4,3]]})"
+         "\n");
+  ASSERT_TRUE(r.failure());
+  EXPECT_EQ(r.failure()->line, 1u);
+  EXPECT_EQ(r.failure()->invariant, "I1") << headline(r);
+}
+
+TEST(Replay3D, WrongOrientationAndMissingTetrahedra) {
+  const Mesh<3> m = fixtures::two_on_face();
+  // (0 1 3 2) is an odd permutation of the stored (0 1 2 3).
+  EXPECT_EQ(
+      headline(replay_text(
+          m,
+          R"({"op":"flip23","remove":[[0,1,3,2],[0,2,1,4]],"add":[[0,1,4,3],[1,2,4,3],[2,0,4,3]]})"
+          "\n")),
+      "1 trace wrong_orientation");
+  EXPECT_EQ(
+      headline(replay_text(
+          m,
+          R"({"op":"flip32","remove":[[0,1,4,3],[1,2,4,3],[2,0,4,3]],"add":[[0,1,2,3],[0,2,1,4]]})"
+          "\n")),
+      "1 trace no_such_element");
+}
+
+// ---- revmesh's own traces -----------------------------------------------------------
+
+TEST(ReplayRuns, RevmeshTracesReplayCleanly) {
+  const fs::path dir = scratch("run");
+  io::write_mesh((dir / "in.vtu").string(), generate_rect(RectOptions{}));
+  RunOptions o;
+  o.mesh = (dir / "in.vtu").string();
+  o.deform = "compress";
+  o.amount = 0.66;
+  o.steps = 40;
+  o.move = "boundary";
+  o.trace = (dir / "trace.jsonl").string();
+  o.out = (dir / "out").string();
+  o.frames = "none";
+  o.quiet = true;
+  ASSERT_EQ(run_driver(o).exit_code, 0);
+  for (bool reverse : {false, true}) {
+    ReplayOptions opt;
+    opt.reverse = reverse;
+    const ReplayReport r = replay_files(o.mesh, o.trace, opt);
+    EXPECT_TRUE(r.ok()) << headline(r) << " " << (r.failure() ? r.failure()->message : "");
+    EXPECT_GT(r.results.size(), 40u);  // 40 deform lines and the operations
+    EXPECT_EQ(r.reversed, reverse);
+    if (reverse) {
+      EXPECT_TRUE(r.restored) << r.restore_difference;
+    }
+    for (const auto& l : r.results) EXPECT_TRUE(l.kind.empty()) << l.line << " " << l.kind;
+  }
+}
+
+// ---- the command line ---------------------------------------------------------------
+
+namespace {
+// Runs `revmesh ARGS > out`, returns the exit status and the output.
+int revmesh_cli(const std::string& args, const fs::path& out, std::string& text) {
+  const std::string cmd = std::string(REVMESH_BINARY_DIR) + "/reference/revmesh " + args + " > " +
+                          out.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(out);
+  std::stringstream s;
+  s << in.rdbuf();
+  text = s.str();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+}  // namespace
+
+TEST(ReplayCli, ExitCodesAndMessages) {
+  const fs::path dir = scratch("cli");
+  io::write_mesh((dir / "m.vtu").string(), to_raw(two_squares(), true));
+  write(dir / "ok.jsonl", kFlipSequence);
+  write(dir / "bad.jsonl", std::string(kFlipSequence) +
+                               R"({"op":"contraction","remove":[[0,1,4],[0,4,3]],"add":[[1,4,3]]})"
+                               "\n");
+  write(dir / "junk.jsonl", "{\"op\":\n");
+  const std::string mesh = "--mesh " + (dir / "m.vtu").string() + " --trace ";
+  std::string text;
+  EXPECT_EQ(revmesh_cli("replay " + mesh + (dir / "ok.jsonl").string() + " --reverse",
+                        dir / "o.txt", text),
+            0)
+      << text;
+  EXPECT_NE(text.find("restored bit-for-bit"), std::string::npos) << text;
+  EXPECT_EQ(revmesh_cli("replay " + mesh + (dir / "bad.jsonl").string(), dir / "o.txt", text), 1);
+  EXPECT_NE(text.find("bad.jsonl:4: I4 "), std::string::npos) << text;
+  EXPECT_EQ(revmesh_cli("replay " + mesh + (dir / "junk.jsonl").string(), dir / "o.txt", text), 2);
+  EXPECT_NE(text.find("junk.jsonl:1: unreadable"), std::string::npos) << text;
+  EXPECT_EQ(revmesh_cli("replay " + mesh + (dir / "missing.jsonl").string(), dir / "o.txt", text),
+            2);
+  EXPECT_EQ(
+      revmesh_cli("replay " + mesh + (dir / "bad.jsonl").string() + " --json", dir / "o.txt", text),
+      1);
+  EXPECT_NE(text.find("\"kind\": \"measure_changed_world\""), std::string::npos) << text;
+}
+
+// ---- the oracle API -----------------------------------------------------------------
+
+TEST(Oracle, CheckOperationOnPlainArrays) {
+  oracle::PlainMesh before;
+  before.dimension = 2;
+  before.world = {0, 0, 1, 0, 1, 1, 0, 1};
+  before.elements = {0, 1, 2, 0, 2, 3};
+  oracle::PlainMesh flipped = before;
+  flipped.elements = {0, 1, 3, 1, 2, 3};
+  const oracle::Report ok = oracle::check_operation(before, flipped);
+  EXPECT_TRUE(ok.ok) << ok.summary();
+  // Moving a corner is not a remeshing operation.
+  oracle::PlainMesh moved = before;
+  moved.world[2] = 1.5;
+  const oracle::Report bad = oracle::check_operation(before, moved);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_EQ(bad.exit_code(), 1);
+  EXPECT_EQ(bad.findings.front().invariant, "I4");
+  // An insertion at the centre, with a new vertex id 4.
+  oracle::PlainMesh inserted = before;
+  inserted.world.insert(inserted.world.end(), {0.5, 0.5});
+  inserted.elements = {0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4};
+  EXPECT_TRUE(oracle::check_operation(before, inserted).ok);
+  oracle::PlainMesh broken = before;
+  broken.elements.push_back(7);
+  EXPECT_EQ(oracle::check_operation(before, broken).exit_code(), 2);
+}
+
+TEST(Oracle, FilesAndTraces) {
+  const fs::path dir = scratch("oracle");
+  io::write_mesh((dir / "m.vtu").string(), to_raw(two_squares(), true));
+  write(dir / "ok.jsonl", kFlipSequence);
+  EXPECT_TRUE(oracle::check_mesh_file((dir / "m.vtu").string()).ok);
+  EXPECT_EQ(oracle::check_mesh_file((dir / "none.vtu").string()).exit_code(), 2);
+  const oracle::Report r =
+      oracle::replay_trace((dir / "m.vtu").string(), (dir / "ok.jsonl").string(), true);
+  EXPECT_TRUE(r.ok) << r.summary();
+  EXPECT_TRUE(r.restored);
+  EXPECT_EQ(r.lines, 3u);
+}
