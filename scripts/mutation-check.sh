@@ -12,7 +12,7 @@ mkdir -p "$work"
 rm -rf "$tree"
 mkdir -p "$tree"
 # The committed tree (HEAD), without build directories or uncommitted work.
-git -C "$src" archive HEAD | tar xf - -C "$tree"
+git -C "$src" archive HEAD | tar xmf - -C "$tree"
 cmake -S "$tree" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DREVMESH_BENCH=OFF >/dev/null
 
 # mutate FILE PYTHON-OLD PYTHON-NEW : replaces one exact snippet (fails if it is absent).
@@ -46,7 +46,8 @@ try() {  # try NAME : run the properties on the mutated tree, then restore it
     echo "CAUGHT  $name  by: $failing"
     caught=$((caught + 1))
   fi
-  git -C "$src" archive HEAD | tar xf - -C "$tree"
+  # -m: restored files get a new mtime, so the next build recompiles them.
+  git -C "$src" archive HEAD | tar xmf - -C "$tree"
 }
 
 echo "baseline (no mutation):"
