@@ -38,3 +38,7 @@ add_dependencies(test_replay revmesh)  # the command-line tests run the revmesh 
 add_test(NAME interop_install_consumer
   COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/install_consumer.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(interop_install_consumer PROPERTIES LABELS interop TIMEOUT 900)
+add_test(NAME interop_run_gmsh_rect
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/run_gmsh_rect.sh $<TARGET_FILE:revmesh>
+    ${CMAKE_CURRENT_BINARY_DIR}/run_gmsh_rect)
+set_tests_properties(interop_run_gmsh_rect PROPERTIES LABELS interop TIMEOUT 600)

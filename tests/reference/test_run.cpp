@@ -133,3 +133,51 @@ TEST(RunEndToEnd, SameFlagsSameBytes) {
   EXPECT_EQ(stats_without_seconds[0], stats_without_seconds[1]);
   EXPECT_FALSE(trace[0].empty());
 }
+
+TEST(RunEndToEnd, KeyframesDriveTheInputVertices) {
+  const fs::path dir = scratch("keyframes");
+  const io::RawMesh in = generate_rect(RectOptions{});
+  io::write_mesh((dir / "in.vtu").string(), in);
+  // Three frames: rest, sheared, sheared more. The last frame is reached at t = 1.
+  std::ostringstream frames;
+  const std::size_t n = in.num_vertices();
+  frames << "frames 3 vertices " << n << " dim 2\n";
+  for (int f = 0; f < 3; ++f)
+    for (std::size_t v = 0; v < n; ++v)
+      frames << io::format_double(in.world[2 * v] + 0.3 * f * in.world[2 * v + 1]) << " "
+             << io::format_double(in.world[2 * v + 1]) << "\n";
+  io::write_file_atomic((dir / "frames.txt").string(), frames.str());
+  RunOptions o;
+  o.mesh = (dir / "in.vtu").string();
+  o.deform = "keyframes:" + (dir / "frames.txt").string();
+  o.steps = 10;
+  o.move = "all";
+  o.verify = "full";
+  o.undo = true;
+  o.out = (dir / "out").string();
+  o.quiet = true;
+  const RunOutcome r = run_driver(o);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(r.restored);
+  // A boundary vertex never moves in remeshing: it ends exactly on its last frame.
+  const io::RawMesh fin = io::read_mesh((dir / "out" / "final.vtu").string());
+  bool found_corner = false;
+  for (std::size_t v = 0; v < fin.num_vertices(); ++v)
+    if (fin.material[2 * v] == 2.0 && fin.material[2 * v + 1] == 1.0) {
+      found_corner = true;
+      EXPECT_EQ(fin.world[2 * v], 2.0 + 0.3 * 2 * 1.0);
+      EXPECT_EQ(fin.world[2 * v + 1], 1.0);
+    }
+  EXPECT_TRUE(found_corner);
+}
+
+TEST(RunEndToEnd, BadKeyframeFileIsAUsageError) {
+  const fs::path dir = scratch("keyframes_bad");
+  io::write_file_atomic((dir / "frames.txt").string(), "frames 2 vertices 3 dim 2\n0 0\n");
+  RunOptions o;
+  o.deform = "keyframes:" + (dir / "frames.txt").string();
+  o.out = (dir / "out").string();
+  o.quiet = true;
+  EXPECT_EQ(cmd_run(o), 2);
+  EXPECT_FALSE(fs::exists(dir / "out" / "stats.csv"));
+}
