@@ -11,6 +11,8 @@
 //               cocircular configurations are common
 //   tiny        jitter by multiples of 2^-50: near-degenerate for plain doubles
 //   anisotropic one axis scaled by 1e-3 or 1e3: very flat / needle-like elements
+//   delaunay    (one case in five) the Delaunay mesh of the unit square / cube corners
+//               and random points on a 1/16 lattice (CGAL, fuzz/delaunay.cpp)
 // Jitter bound: a grid element has edge vectors of length <= sqrt(D) and |det| >= 1; a
 // jitter of 1/16 per coordinate changes each edge vector by at most 2·sqrt(D)/16, which
 // keeps the determinant positive in 2D and 3D (checked anyway: a generated mesh that is
@@ -23,13 +25,14 @@
 #include <sstream>
 #include <string>
 
+#include "fuzz/delaunay.hpp"
 #include "reference/convert.hpp"
 #include "reference/generate.hpp"
 #include "reference/mesh.hpp"
 
 namespace revmesh::fuzz {
 
-enum class Style { dyadic, coarse, tiny, anisotropic };
+enum class Style { dyadic, coarse, tiny, anisotropic, delaunay };
 
 inline const char* style_name(Style s) {
   switch (s) {
@@ -41,6 +44,8 @@ inline const char* style_name(Style s) {
       return "tiny";
     case Style::anisotropic:
       return "anisotropic";
+    case Style::delaunay:
+      return "delaunay";
   }
   return "?";
 }
@@ -81,9 +86,38 @@ Mesh<D> grid_mesh(const std::array<int, 3>& n) {
   }
 }
 
+// The Delaunay mesh of the unit square / cube's corners and random points on a 1/16
+// lattice (so cocircular / cospherical configurations are common).
+template <int D>
+Mesh<D> random_delaunay_mesh(int max_points) {
+  std::vector<Point<D>> pts;
+  for (int c = 0; c < (1 << D); ++c) {
+    Point<D> p;
+    for (int k = 0; k < D; ++k) p[k] = (c >> k) & 1;
+    pts.push_back(p);
+  }
+  const int n = *rc::gen::inRange(0, max_points + 1);
+  for (int i = 0; i < n; ++i) {
+    Point<D> p;
+    for (int k = 0; k < D; ++k) p[k] = *rc::gen::inRange(1, 16) / 16.0;
+    if (std::find(pts.begin(), pts.end(), p) == pts.end()) pts.push_back(p);
+  }
+  std::vector<Simplex<D>> els;
+  if constexpr (D == 2)
+    for (const auto& t : delaunay_2d(pts)) els.push_back({t[0], t[1], t[2]});
+  else
+    for (const auto& t : delaunay_3d(pts)) els.push_back({t[0], t[1], t[2], t[3]});
+  auto mat = pts;
+  return Mesh<D>::from_soup(std::move(pts), std::move(mat), std::move(els));
+}
+
 // A random valid mesh in both spaces (material = world).
 template <int D>
 Mesh<D> random_mesh(int max_cells = 5) {
+  if (*rc::gen::inRange(0, 5) == 0) {
+    RC_LOG() << "mesh style delaunay\n";
+    return random_delaunay_mesh<D>(D == 2 ? 6 * max_cells : 3 * max_cells);
+  }
   std::array<int, 3> n{1, 1, 1};
   for (int k = 0; k < 3; ++k) n[k] = *rc::gen::inRange(1, max_cells + 1);
   if (D == 3)

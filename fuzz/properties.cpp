@@ -6,6 +6,7 @@
 #include <gmpxx.h>
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -277,7 +278,9 @@ RC_GTEST_PROP(Runs, SameSeedSameBytes, ()) {
   o.quiet = true;
   std::string bytes[2];
   for (int k = 0; k < 2; ++k) {
-    const auto dir = std::filesystem::path(REVMESH_BINARY_DIR) / "fuzz_det" / std::to_string(k);
+    // Per process: a campaign and the default run may share the build directory.
+    const auto dir = std::filesystem::path(REVMESH_BINARY_DIR) / "fuzz_det" /
+                     std::to_string(::getpid()) / std::to_string(k);
     std::filesystem::remove_all(dir);
     o.out = dir.string();
     o.trace = (dir / "trace.jsonl").string();

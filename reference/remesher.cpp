@@ -164,6 +164,22 @@ Reason Remesher<D>::judge(std::size_t begin) {
     worst_after = std::min(worst_after, measure_.goodness(m_, e));
   }
   if (!(worst_after > worst_before)) return Reason::no_improvement;
+  // Positive elements can still wrap twice around a vertex (when the deformation has
+  // folded the world mesh): no star the change touches may end up doing that.
+  std::vector<VId> verts;
+  for (EId e : after)
+    for (VId v : m_.element(e)) verts.push_back(v);
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  for (VId v : verts) {
+    if (m_.is_boundary_vertex(v)) continue;
+    for (Space sp : {Space::world, Space::material}) {
+      if (sp == Space::material && !cfg_.control_mesh) continue;
+      int winding = 1;
+      if (star_winding(m_, v, m_.incident(v), sp, winding) && winding != 1)
+        return Reason::not_injective;
+    }
+  }
   last_touched_ = after;
   return Reason::ok;
 }

@@ -38,6 +38,7 @@ enum class Reason {
   not_convex,             // the new elements would not all be positive (world)
   inverted_material,      // a new or changed element is not positive in material space
   inverted_world,         // a new element is not positive in world space
+  not_injective,          // all elements positive, but a vertex star folds over itself
   outside_star,           // a smoothing target outside the vertex's star
   degenerate,             // the construction degenerates (e.g. empty cavity)
   ring_too_large,         // edge removal of a ring larger than the configured maximum

@@ -18,8 +18,16 @@ ignored), and prints JSON with
     the same orientation on it (the boundary is not consistently oriented there).
 Exit 0 if every count of a defect is zero, 1 if not, 2 if the file cannot be read or is
 malformed (non-finite coordinate, vertex index out of range).
+
+    /usr/bin/python3 scripts/independent_check.py --measure MESH
+
+prints only the exact total signed measure (sum of the signed areas / volumes of the
+elements, det/2 or det/6, as fractions.Fraction) as a Fraction string ("2", "-1/6",
+"7/9007199254740992"), exit 0; exit 2 as above if the file cannot be read.
 Deliberately uses nothing from the revmesh project.
 """
+import contextlib
+import io
 import json
 import math
 import sys
@@ -66,12 +74,29 @@ FACETS = {2: [(0, 1), (1, 2), (2, 0)],
           3: [(1, 2, 3), (0, 3, 2), (0, 1, 3), (0, 2, 1)]}
 
 
+def signed_measure(p):
+    """Exact signed area (2D) / volume (3D) of the simplex p (tuples of Fractions)."""
+    a = p[0]
+    if len(p) == 3:
+        (bx, by), (cx, cy) = [(q[0] - a[0], q[1] - a[1]) for q in p[1:]]
+        return (bx * cy - by * cx) / 2
+    b, c, d = [[q[k] - a[k] for k in range(3)] for q in p[1:]]
+    return (b[0] * (c[1] * d[2] - c[2] * d[1])
+            - b[1] * (c[0] * d[2] - c[2] * d[0])
+            + b[2] * (c[0] * d[1] - c[1] * d[0])) / 6
+
+
 def main():
-    if len(sys.argv) != 2:
-        die("usage: independent_check.py MESH")
-    path = sys.argv[1]
+    measure = len(sys.argv) == 3 and sys.argv[1] == "--measure"
+    if len(sys.argv) != 2 and not measure:
+        die("usage: independent_check.py [--measure] MESH")
+    path = sys.argv[-1]
     try:
-        mesh = meshio.read(path)
+        if measure:  # meshio prints a blank line for some formats: keep stdout to the number
+            with contextlib.redirect_stdout(io.StringIO()):
+                mesh = meshio.read(path)
+        else:
+            mesh = meshio.read(path)
     except Exception as e:  # meshio raises many kinds of exceptions on bad input
         die(f"{path}: cannot read: {type(e).__name__}: {e}")
 
@@ -92,6 +117,9 @@ def main():
                 die(f"{path}: vertex {v} has a non-finite coordinate {float(x)!r}")
     used = {v for el in elements for v in el}
     pts = {v: tuple(Fraction(float(x)) for x in mesh.points[v][:dim]) for v in used}
+    if measure:
+        print(sum((signed_measure([pts[v] for v in el]) for el in elements), Fraction(0)))
+        sys.exit(0)
 
     counts = Counter()
     ids = defaultdict(list)

@@ -42,3 +42,8 @@ add_test(NAME interop_run_gmsh_rect
   COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/run_gmsh_rect.sh $<TARGET_FILE:revmesh>
     ${CMAKE_CURRENT_BINARY_DIR}/run_gmsh_rect)
 set_tests_properties(interop_run_gmsh_rect PROPERTIES LABELS interop TIMEOUT 600)
+
+# Differential use on real third-party output: gmsh / TetGen (/ Netgen) meshes, improved
+# and refined across tools, judged by revmesh check and the independent checker.
+add_test(NAME interop_differential COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/differential.sh $<TARGET_FILE:revmesh> ${CMAKE_CURRENT_BINARY_DIR}/differential)
+set_tests_properties(interop_differential PROPERTIES LABELS interop TIMEOUT 600)
