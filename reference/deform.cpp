@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "predicates/predicates.hpp"
+#include "reference/barycentric.hpp"
 
 namespace revmesh {
 
@@ -105,15 +106,21 @@ Point<D> Deformation<D>::operator()(const Point<D>& X, double t) const {
   return Y;
 }
 
+// Frames are equally spaced over [0, 1]: time t lies between frames f0 and f1 = f0 + 1,
+// a fraction w of the way.
+template <int D>
+typename Deformation<D>::FrameTime Deformation<D>::frame_time(double t) const {
+  const double s = t * (frames_.size() - 1);
+  const std::size_t f0 = std::min<std::size_t>(static_cast<std::size_t>(s), frames_.size() - 1);
+  return {f0, std::min(f0 + 1, frames_.size() - 1), s - f0};
+}
+
 template <int D>
 Point<D> Deformation<D>::of_vertex(VId v, const Point<D>& X, double t) const {
   if (frames_.empty() || v < 0 || static_cast<std::size_t>(v) >= rest_points_.size() ||
       X != rest_points_[v])
     return (*this)(X, t);
-  const double s = t * (frames_.size() - 1);
-  const std::size_t f0 = std::min<std::size_t>(static_cast<std::size_t>(s), frames_.size() - 1);
-  const std::size_t f1 = std::min(f0 + 1, frames_.size() - 1);
-  const double w = s - f0;
+  const auto [f0, f1, w] = frame_time(t);
   Point<D> Y;
   for (int k = 0; k < D; ++k)
     Y[k] = w == 0 ? frames_[f0][v][k] : (1 - w) * frames_[f0][v][k] + w * frames_[f1][v][k];
@@ -122,33 +129,17 @@ Point<D> Deformation<D>::of_vertex(VId v, const Point<D>& X, double t) const {
 
 template <int D>
 Point<D> Deformation<D>::keyframe_position(const Point<D>& X, double t) const {
-  // Frame time: frames are equally spaced over [0, 1].
-  const double s = t * (frames_.size() - 1);
-  const std::size_t f0 = std::min<std::size_t>(static_cast<std::size_t>(s), frames_.size() - 1);
-  const std::size_t f1 = std::min(f0 + 1, frames_.size() - 1);
-  const double w = s - f0;
+  const auto [f0, f1, w] = frame_time(t);
   // Locate X in the input's material mesh (exact containment), interpolate the frames.
   for (const auto& el : rest_elements_) {
     const double* p[D + 1];
     for (int i = 0; i <= D; ++i) p[i] = rest_points_[el[i]].data();
-    if (pred::orient<D>(p) <= 0) continue;
-    double lambda[D + 1], total = 0;
-    bool inside = true;
-    for (int i = 0; i <= D && inside; ++i) {
-      const double* q[D + 1];
-      for (int j = 0; j <= D; ++j) q[j] = (i == j) ? X.data() : p[j];
-      inside = pred::orient<D>(q) >= 0;
-      if constexpr (D == 2)
-        lambda[i] = pred::orient2d_double(q[0], q[1], q[2]);
-      else
-        lambda[i] = pred::orient3d_double(q[0], q[1], q[2], q[3]);
-      total += lambda[i];
-    }
-    if (!inside || !(total > 0)) continue;
+    double lambda[D + 1];
+    if (!barycentric_in<D>(p, X.data(), lambda)) continue;
     Point<D> Y{};
     for (int i = 0; i <= D; ++i)
       for (int k = 0; k < D; ++k)
-        Y[k] += lambda[i] / total * ((1 - w) * frames_[f0][el[i]][k] + w * frames_[f1][el[i]][k]);
+        Y[k] += lambda[i] * ((1 - w) * frames_[f0][el[i]][k] + w * frames_[f1][el[i]][k]);
     return Y;
   }
   return X;  // outside the input domain: not moved

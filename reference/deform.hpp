@@ -47,6 +47,11 @@ class Deformation {
   const std::string& kind() const { return kind_; }
 
  private:
+  struct FrameTime {
+    std::size_t f0, f1;
+    double w;
+  };
+  FrameTime frame_time(double t) const;
   Point<D> keyframe_position(const Point<D>& X, double t) const;
   std::string kind_;
   double amount_;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "predicates/predicates.hpp"
+#include "reference/barycentric.hpp"
 #include "reference/footprint.hpp"
 
 namespace revmesh {
@@ -188,34 +189,11 @@ template <int D>
 bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const Point<D>& world,
                                        Point<D>& material) const {
   for (EId e : candidates) {
-    const auto w = m_.corners(Space::world, e);
-    const int o = pred::orient<D>(w.data());
-    if (o <= 0) continue;
-    // p is in e iff replacing any corner by p keeps the orientation non-negative.
-    bool inside = true;
-    for (int i = 0; i <= D && inside; ++i) {
-      auto q = w;
-      q[i] = world.data();
-      inside = pred::orient<D>(q.data()) >= 0;
-    }
-    if (!inside) continue;
-    // Barycentric coordinates as ratios of signed measures (doubles: the result is
-    // rounded, and the rounded doubles are then *the* material position).
-    double total = 0, lambda[D + 1];
-    for (int i = 0; i <= D; ++i) {
-      auto q = w;
-      q[i] = world.data();
-      if constexpr (D == 2)
-        lambda[i] = pred::orient2d_double(q[0], q[1], q[2]);
-      else
-        lambda[i] = pred::orient3d_double(q[0], q[1], q[2], q[3]);
-      total += lambda[i];
-    }
-    if (!(total > 0)) continue;
+    double lambda[D + 1];
+    if (!barycentric_in<D>(m_.corners(Space::world, e).data(), world.data(), lambda)) continue;
     material.fill(0.0);
     for (int i = 0; i <= D; ++i)
-      for (int k = 0; k < D; ++k)
-        material[k] += (lambda[i] / total) * m_.material(m_.element(e)[i])[k];
+      for (int k = 0; k < D; ++k) material[k] += lambda[i] * m_.material(m_.element(e)[i])[k];
     return true;
   }
   return false;

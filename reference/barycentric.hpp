@@ -1,0 +1,36 @@
+// Barycentric coordinates of a point in a simplex, with an exact containment test.
+//
+// Used wherever a position is carried from one space to the other through the
+// piecewise-affine map of the mesh (SPEC section 1): new and smoothed vertices, and
+// vertices following keyframes.
+#pragma once
+
+#include "predicates/predicates.hpp"
+
+namespace revmesh {
+
+// True iff the simplex with corners c (D+1 points) is positive and p lies in it
+// (closed; decided exactly). Then lambda holds p's barycentric coordinates, as ratios of
+// signed measures in doubles: rounded, and the rounded result is what callers store.
+template <int D>
+bool barycentric_in(const double* const* c, const double* p, double* lambda) {
+  if (pred::orient<D>(c) <= 0) return false;
+  double total = 0;
+  for (int i = 0; i <= D; ++i) {
+    const double* q[D + 1];
+    for (int j = 0; j <= D; ++j) q[j] = (i == j) ? p : c[j];
+    // Replacing corner i by p keeps the orientation non-negative iff p is on the inner
+    // side of the facet opposite i.
+    if (pred::orient<D>(q) < 0) return false;
+    if constexpr (D == 2)
+      lambda[i] = pred::orient2d_double(q[0], q[1], q[2]);
+    else
+      lambda[i] = pred::orient3d_double(q[0], q[1], q[2], q[3]);
+    total += lambda[i];
+  }
+  if (!(total > 0)) return false;
+  for (int i = 0; i <= D; ++i) lambda[i] /= total;
+  return true;
+}
+
+}  // namespace revmesh
