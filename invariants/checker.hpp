@@ -78,7 +78,8 @@ template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt = {});
 
 // Winding number of the link of v around v in space sp, computed exactly: false if a
-// star element is not positive there (that is reported as I1 / I2 on its own). 1 for a locally injective interior vertex.
+// star element is not positive there (that is reported as I1 / I2 on its own). 1 for a locally
+// injective interior vertex.
 template <int D>
 bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding);
 

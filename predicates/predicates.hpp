@@ -27,8 +27,7 @@ int incircle(const double* a, const double* b, const double* c, const double* d)
 
 // For positively oriented a, b, c, d: +1 iff e lies strictly inside their circumsphere,
 // 0 on it, -1 outside. (For negatively oriented a, b, c, d the sign flips.)
-int insphere(const double* a, const double* b, const double* c, const double* d,
-             const double* e);
+int insphere(const double* a, const double* b, const double* c, const double* d, const double* e);
 
 // Orientation of a simplex of dimension D given as D+1 point pointers.
 template <int D>
@@ -64,7 +63,7 @@ class ExactMeasure {
   bool operator==(const ExactMeasure& other) const { return compare(other) == 0; }
   bool operator!=(const ExactMeasure& other) const { return compare(other) != 0; }
   int sign() const;
-  double to_double() const;     // nearest double (for reporting only)
+  double to_double() const;       // nearest double (for reporting only)
   std::string to_string() const;  // exact rational as "p/q"
 
  private:
