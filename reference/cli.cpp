@@ -88,10 +88,19 @@ int main(int argc, char** argv) {
     print_error(e.what());
     return kExitUsage;
   }
-  if (c->parsed()) return cmd_check(check);
-  if (g->parsed()) return cmd_generate(gen);
-  if (r->parsed()) return cmd_run(run);
-  if (x->parsed()) return cmd_experiment(experiment, experiment_out);
-  if (p->parsed()) return cmd_replay(replay);
-  return kExitUsage;
+  auto dispatch = [&]() -> int {
+    if (c->parsed()) return cmd_check(check);
+    if (g->parsed()) return cmd_generate(gen);
+    if (r->parsed()) return cmd_run(run);
+    if (x->parsed()) return cmd_experiment(experiment, experiment_out);
+    if (p->parsed()) return cmd_replay(replay);
+    return kExitUsage;
+  };
+  try {
+    return dispatch();
+  } catch (const std::exception& e) {
+    // Anything not turned into a one-line error by a subcommand is revmesh's fault.
+    print_error(std::string("internal error: ") + e.what());
+    return kExitBug;
+  }
 }

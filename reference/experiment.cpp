@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "reference/commands.hpp"
+#include "reference/io.hpp"
 #include "reference/run.hpp"
 
 #ifndef REVMESH_SOURCE_DIR
@@ -72,7 +73,16 @@ int cmd_experiment(const std::string& name, const std::string& out_arg) {
   }
   for (const auto& o : runs) {
     std::cerr << "experiment " << name << ": running into " << o.out << "\n";
-    const RunOutcome r = run_driver(o);
+    RunOutcome r;
+    try {
+      r = run_driver(o);
+    } catch (const std::filesystem::filesystem_error& e) {
+      print_error(o.out + ": cannot write the output directory: " + e.code().message());
+      return kExitUsage;
+    } catch (const io::IoError& e) {
+      print_error(e.what());
+      return kExitUsage;
+    }
     // Inverted elements at the end of a step are a result here, not a failure.
     if (r.exit_code != kExitOk && r.exit_code != kExitInverted) return r.exit_code;
   }

@@ -395,6 +395,8 @@ int cmd_run(RunOptions o) {
     print_error(e.what());
   } catch (const std::invalid_argument& e) {
     print_error(e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    print_error(o.out + ": cannot write the output directory: " + e.code().message());
   }
   return kExitUsage;
 }

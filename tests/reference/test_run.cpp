@@ -181,3 +181,23 @@ TEST(RunEndToEnd, BadKeyframeFileIsAUsageError) {
   EXPECT_EQ(cmd_run(o), 2);
   EXPECT_FALSE(fs::exists(dir / "out" / "stats.csv"));
 }
+
+TEST(RunEndToEnd, BadUsageIsExitTwoWithoutOutput) {
+  RunOptions o;
+  o.quiet = true;
+  o.out = "/proc/revmesh-cannot-write-here";
+  EXPECT_EQ(cmd_run(o), 2);
+  o.out = (scratch("bad_usage") / "out").string();
+  o.steps = 0;
+  EXPECT_EQ(cmd_run(o), 2);
+  o.steps = 5;
+  o.amount = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(cmd_run(o), 2);
+  o.amount.reset();
+  o.deform = "wobble";
+  EXPECT_EQ(cmd_run(o), 2);
+  o.deform = "stretch";
+  o.mesh = "/nonexistent.msh";
+  EXPECT_EQ(cmd_run(o), 2);
+  EXPECT_FALSE(fs::exists(fs::path(o.out) / "stats.csv"));
+}
