@@ -15,8 +15,15 @@ if [ -z "$config" ]; then
        "included by the top-level CMakeLists.txt?" >&2
   exit 1
 fi
+# A sanitizer build installs instrumented static libraries: the consumer needs the same
+# runtime flags to link them.
+sanitize=
+if grep -q '^REVMESH_SANITIZE:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null; then
+  sanitize=-fsanitize=address,undefined
+fi
 # Only the fresh prefix may provide revmesh: no package registries, no build tree.
 cmake -S "$src/docs/examples/consumer" -B "$tmp/build" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_FLAGS="$sanitize" -DCMAKE_EXE_LINKER_FLAGS="$sanitize" \
   -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF \
   -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF > "$tmp/configure.log" ||
   { cat "$tmp/configure.log"; exit 1; }
