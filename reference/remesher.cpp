@@ -30,6 +30,8 @@ const char* reason_name(Reason r) {
       return "not_convex";
     case Reason::inverted_material:
       return "inverted_material";
+    case Reason::not_injective:
+      return "not_injective";
     case Reason::inverted_world:
       return "inverted_world";
     case Reason::outside_star:
