@@ -497,7 +497,10 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
         const int j = m.local_opposite(other, f);
         auto g = m.facet(other, j);
         auto fk = f;
-        if (sort_with_parity(fk) == sort_with_parity(g)) report_same_side<D>(r, opt, fk, e, other);
+        // (Reported once per pair when both elements are being checked.)
+        const bool seen_from_other = other < e && std::binary_search(es.begin(), es.end(), other);
+        if (!seen_from_other && sort_with_parity(fk) == sort_with_parity(g))
+          report_same_side<D>(r, opt, fk, e, other);
       }
     }
   }
@@ -711,12 +714,13 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
                 "boundary facets were re-tessellated but not within one exact line / plane"};
     r.add(std::move(v), opt.max_examples);
   }
-  // The local check, less its orientation verdicts on world elements: those were judged
-  // above with the rule for changed elements.
+  // The local check, less its orientation verdicts: those were judged above (for world
+  // elements with the rule for changed elements).
   const CheckReport local = check_local(m, after_ids, opt);
   CheckReport kept;
   for (const auto& v : local.violations)
-    if (v.invariant != Invariant::I2_world) kept.add(v, opt.max_examples);
+    if (v.invariant != Invariant::I1_material && v.invariant != Invariant::I2_world)
+      kept.add(v, opt.max_examples);
   r.merge(kept, opt.max_examples);
   return r;
 }
