@@ -140,6 +140,7 @@ RC_GTEST_PROP(Runs, FullUndoRestoresTheInput, ()) {
     RC_ASSERT(material_and_manifold_ok(m, problem));
     RC_ASSERT(total_measure(m, Space::material) == total_measure(input, Space::material));
   }
+  RC_TAG(steps, r.stats().applied() > 0 ? "operations kept" : "nothing kept");
   m.undo_to(0);
   const std::string diff = m.first_difference(input);
   if (!diff.empty()) RC_LOG() << medit_text(input);
@@ -200,6 +201,9 @@ RC_GTEST_PROP(Checker, ReportsEachMutation, ()) {
     for (EId e = 0; e < m.element_slots(); ++e) alive.push_back(e);
     const EId e = alive[*rc::gen::inRange<std::size_t>(0, alive.size())];
     const int mutation = *rc::gen::inRange(0, 4);
+    static const char* names[] = {"flip one element", "duplicate one element",
+                                  "move a vertex beyond the mesh", "glue at a ridge"};
+    RC_TAG(D, names[mutation]);
     const Simplex<D> s = m.element(e);
     CheckReport r;
     if (mutation == 0) {  // flip one element's orientation
@@ -294,6 +298,7 @@ RC_GTEST_PROP(Runs, SameSeedSameBytes, ()) {
     }
   }
   RC_ASSERT(bytes[0] == bytes[1]);
+  RC_TAG(o.deform, o.move);
 }
 
 // ---- predicates ---------------------------------------------------------------------
