@@ -18,6 +18,12 @@ option(REVMESH_LIBFUZZER "Build libFuzzer harnesses (needs clang)" OFF)
 
 # Reproducible floating point: no FMA contraction, no fast-math, no -march=native.
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+if(REVMESH_LIBFUZZER)
+  # Coverage instrumentation and sanitizers for every translation unit, so harnesses
+  # that go through the whole library (the trace fuzzer) see all of it.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(REVMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -36,3 +36,18 @@ if(REVMESH_LIBFUZZER)
   add_custom_target(fuzz_harnesses DEPENDS fuzz_read_vtu fuzz_read_msh fuzz_read_medit
     fuzz_read_tetgen)
 endif()
+
+# Trace reader and replay: the same idea (trace_check.hpp), with its own runner.
+add_executable(fuzz_trace_regressions trace_regressions.cpp)
+target_link_libraries(fuzz_trace_regressions PRIVATE revmesh_remesh)
+add_test(NAME fuzz_trace_regressions
+  COMMAND fuzz_trace_regressions ${CMAKE_CURRENT_SOURCE_DIR}/corpus/trace
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/trace)
+set_tests_properties(fuzz_trace_regressions PROPERTIES LABELS unit TIMEOUT 120)
+if(REVMESH_LIBFUZZER)
+  # The whole library stack is instrumented (see the top-level CMakeLists.txt).
+  add_executable(fuzz_trace fuzz_trace.cpp)
+  target_link_libraries(fuzz_trace PRIVATE revmesh_remesh)
+  target_link_options(fuzz_trace PRIVATE -fsanitize=fuzzer ${REVMESH_FUZZ_FLAGS})
+  add_dependencies(fuzz_harnesses fuzz_trace)
+endif()

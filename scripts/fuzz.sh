@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # libFuzzer campaigns for the mesh readers (fuzz/fuzz_read_mesh.cpp, docs/fuzz-campaign.md).
-#   scripts/fuzz.sh [SECONDS] [FORMAT...]     FORMAT: vtu msh medit tetgen (default: all)
+#   scripts/fuzz.sh [SECONDS] [FORMAT...]     FORMAT: vtu msh medit tetgen trace (default: all)
+# (trace: the trace reader and replay, fuzz/fuzz_trace.cpp)
 # Configures a clang build in build-fuzz (REVMESH_LIBFUZZER=ON), builds the harnesses, then
 # runs them one at a time for SECONDS each (default 600) on a working copy of the seed corpus
 # (build-fuzz/corpus-work/FORMAT, kept between runs). Crashes, leaks and timeouts go to
@@ -13,7 +14,7 @@ root=$PWD
 secs="${1:-600}"
 shift || true
 formats=("$@")
-[ ${#formats[@]} -eq 0 ] && formats=(vtu msh medit tetgen)
+[ ${#formats[@]} -eq 0 ] && formats=(vtu msh medit tetgen trace)
 build="$root/build-fuzz"
 nice_level="${FUZZ_NICE:-10}"
 
@@ -49,6 +50,10 @@ printf '%s\n' '"MeshVersionFormatted"' '"Dimension"' '"Vertices"' '"Triangles"' 
   >"$build/dict/medit.dict"
 printf '%s\n' '"\x0a#ELE\x0a"' '"#"' '" 3 "' '" 2 "' '" 4 "' '" 10 "' '" 0 "' '" 1 "' \
   >"$build/dict/tetgen.dict"
+printf '%s\n' '"{\"op\":"' '"\"flip\""' '"\"flip23\""' '"\"flip32\""' '"\"contraction\""' \
+  '"\"insertion\""' '"\"smoothing\""' '"\"deform\""' '"\"edge_removal\""' '"\"remove\":"' \
+  '"\"add\":"' '"\"new_vertices\":"' '"\"moved\":"' '"\"id\":"' '"\"world\":"' \
+  '"\"material\":"' '"[[0,1,2]]"' '"[0.5,0.5]"' '"\x0a"' >"$build/dict/trace.dict"
 
 status=0
 summary=()
@@ -59,9 +64,11 @@ for f in "${formats[@]}"; do
   mkdir -p "$work" "$art" "$build/logs"
   cp -n "$root/fuzz/corpus/$f/"* "$work/" 2>/dev/null || true
   before=$(find "$art" -type f | wc -l)
-  echo "== fuzz_read_$f: ${secs}s, corpus $(ls "$work" | wc -l) files, log $log"
+  harness=fuzz_read_$f
+  [ "$f" = trace ] && harness=fuzz_trace
+  echo "== $harness: ${secs}s, corpus $(ls "$work" | wc -l) files, log $log"
   set +e
-  (cd "$build" && nice -n "$nice_level" "$build/fuzz/fuzz_read_$f" -max_len=65536 -timeout=10 \
+  (cd "$build" && nice -n "$nice_level" "$build/fuzz/$harness" -max_len=65536 -timeout=10 \
     -rss_limit_mb=2048 -max_total_time="$secs" -print_final_stats=1 \
     -dict="$build/dict/$f.dict" -artifact_prefix="$art/" ${FUZZ_ARGS:-} "$work") >"$log" 2>&1
   rc=$?
@@ -73,7 +80,7 @@ for f in "${formats[@]}"; do
   found=$((after - before))
   echo "$last"
   stats=$(echo "$last" | grep -o 'cov: [0-9]* ft: [0-9]* corp: [0-9]*/[0-9]*[a-zA-Z]*' || true)
-  line="fuzz_read_$f: rc $rc, execs ${execs:-?}, exec/s ${rate:-?}, ${stats:-no stats}, corpus \
+  line="$harness: rc $rc, execs ${execs:-?}, exec/s ${rate:-?}, ${stats:-no stats}, corpus \
 files $(ls "$work" | wc -l), new artifacts $found"
   echo "$line"
   if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
