@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   for (const fs::path& p : files) {
     std::string ext = p.extension().string();
     if (!ext.empty()) ext.erase(0, 1);
+    if (ext == "jsonl") continue;  // trace inputs: fuzz_trace_regressions runs those
     revmesh::fuzz::Format f{};
     if (!revmesh::fuzz::format_from_name(ext, f)) {
       std::cout << p.string() << ": FAIL: unknown extension (.vtu .msh .mesh .tetgen)\n";
