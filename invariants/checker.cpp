@@ -101,14 +101,6 @@ int sort_with_parity(std::array<VId, N>& a) {
 }
 
 template <int D>
-bool has_repeated_vertex(const Simplex<D>& s) {
-  for (int i = 0; i <= D; ++i)
-    for (int j = i + 1; j <= D; ++j)
-      if (s[i] == s[j]) return true;
-  return false;
-}
-
-template <int D>
 int orientation_of(const Mesh<D>& m, const Simplex<D>& s, Space sp) {
   const double* p[D + 1];
   for (int i = 0; i <= D; ++i) p[i] = m.position(sp, s[i]).data();

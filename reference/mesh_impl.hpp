@@ -13,13 +13,6 @@ bool contains_all(const Simplex<D>& s, const VId* vs, int n) {
     if (std::find(s.begin(), s.end(), vs[k]) == s.end()) return false;
   return true;
 }
-template <int D>
-bool has_repeated(const Simplex<D>& s) {
-  for (int i = 0; i <= D; ++i)
-    for (int j = i + 1; j <= D; ++j)
-      if (s[i] == s[j]) return true;
-  return false;
-}
 inline bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
@@ -59,7 +52,7 @@ Mesh<D> Mesh<D>::from_soup(std::vector<Point<D>> world, std::vector<Point<D>> ma
   std::vector<Rec> recs;
   recs.reserve(m.elements_.size() * kVerts);
   for (EId e = 0; e < m.element_slots(); ++e) {
-    if (detail::has_repeated<D>(m.elements_[e])) continue;
+    if (has_repeated_vertex<D>(m.elements_[e])) continue;
     for (int i = 0; i < kVerts; ++i) {
       Facet<D> f = m.facet(e, i);
       std::sort(f.begin(), f.end());
@@ -144,14 +137,14 @@ void Mesh<D>::link(EId e) {
     if (it == list.end() || *it != e) list.insert(it, e);
   }
   // An element with a repeated vertex (broken input) has no neighbours.
-  if (detail::has_repeated<D>(s)) return;
+  if (has_repeated_vertex<D>(s)) return;
   // Re-derive the adjacency of each facet of e from scratch: the facet's elements.
   for (int i = 0; i < kVerts; ++i) {
     const Facet<D> f = facet(e, i);
     EId others[3];
     int found = 0;
     for (EId g : incident_[f[0]]) {
-      if (g == e || detail::has_repeated<D>(elements_[g]) ||
+      if (g == e || has_repeated_vertex<D>(elements_[g]) ||
           !detail::contains_all<D>(elements_[g], f.data(), D))
         continue;
       if (found < 3) others[found] = g;
@@ -185,7 +178,7 @@ void Mesh<D>::unlink(EId e) {
     EId others[3];
     int found = 0;
     for (EId g : incident_[f[0]]) {
-      if (detail::has_repeated<D>(elements_[g]) ||
+      if (has_repeated_vertex<D>(elements_[g]) ||
           !detail::contains_all<D>(elements_[g], f.data(), D))
         continue;
       if (found < 3) others[found] = g;

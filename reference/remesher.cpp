@@ -101,13 +101,15 @@ Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutat
     throw;
   }
   --depth_;
-  if (r == Reason::ok) r = judge(begin);
+  // The change as plain data, judged and (in local mode) verified from the same copy.
+  const Footprint<D> fp = footprint_since(m_, begin);
+  if (r == Reason::ok) r = judge(fp);
   note(op, r);
   if (r != Reason::ok) return r;  // the transaction rolls back
   if (cfg_.verify != VerifyMode::off) {
     const CheckReport rep = cfg_.verify == VerifyMode::full
                                 ? check_mesh(m_, CheckOptions{true, true, true, 5})
-                                : check_operation(m_, footprint_since(m_, begin));
+                                : check_operation(m_, fp);
     // In full mode world elements left inverted by the deformation are not this
     // operation's fault; only what it could have caused counts.
     CheckReport relevant;
@@ -128,10 +130,9 @@ Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutat
   return Reason::ok;
 }
 
-// The acceptance rule, from the footprint of [begin, now) alone.
+// The acceptance rule, from the footprint of the change alone.
 template <int D>
-Reason Remesher<D>::judge(std::size_t begin) {
-  const Footprint<D> fp = footprint_since(m_, begin);
+Reason Remesher<D>::judge(const Footprint<D>& fp) {
   std::vector<EId> after;
   for (const auto& s : fp.added) after.push_back(m_.find_element(s));
   const std::size_t n_added = after.size();
@@ -207,7 +208,7 @@ template bool Remesher<2>::is_bad_goodness(double) const;
 template void Remesher<2>::note(const char*, Reason);
 template void Remesher<2>::in_pass(const char*, Reason);
 template Reason Remesher<2>::attempt(const char*, const std::function<Reason()>&);
-template Reason Remesher<2>::judge(std::size_t);
+template Reason Remesher<2>::judge(const Footprint<2>&);
 template bool Remesher<2>::interpolate_material(const std::vector<EId>&, const Point<2>&,
                                                 Point<2>&) const;
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "invariants/checker.hpp"
+#include "reference/footprint.hpp"
 #include "reference/mesh.hpp"
 #include "reference/quality.hpp"
 
@@ -128,7 +129,7 @@ class Remesher {
                             Point<D>& material) const;
 
  private:
-  Reason judge(std::size_t begin);
+  Reason judge(const Footprint<D>& fp);
   void note(const char* op, Reason r);
   void in_pass(const char* pass, Reason r);
   void merge_touched(std::vector<EId>& A) const;

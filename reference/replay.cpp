@@ -148,14 +148,6 @@ std::string ids_text(const Array& a) {
 }
 
 template <int D>
-bool has_repeat(const Simplex<D>& s) {
-  for (int i = 0; i <= D; ++i)
-    for (int j = i + 1; j <= D; ++j)
-      if (s[i] == s[j]) return true;
-  return false;
-}
-
-template <int D>
 bool holds(const Simplex<D>& s, VId v) {
   return std::find(s.begin(), s.end(), v) != s.end();
 }
@@ -242,7 +234,7 @@ template <int D>
 std::optional<ReplayLine> check_removed(const Mesh<D>& m, const TraceLine<D>& t) {
   std::set<Simplex<D>> seen;
   for (const auto& s : t.remove) {
-    if (has_repeat<D>(s))
+    if (has_repeated_vertex<D>(s))
       return trace_failure("repeated_vertex", ids_of<D>(s),
                            "removed element " + ids_text(s) + " repeats a vertex");
     auto key = s;
@@ -299,7 +291,7 @@ std::optional<ReplayLine> apply_line(Mesh<D>& m, const TraceLine<D>& t, bool def
     m.add_vertex_at(nv.id, *nv.world, *nv.material);
   }
   for (const auto& s : t.add) {
-    if (has_repeat<D>(s))
+    if (has_repeated_vertex<D>(s))
       return trace_failure("repeated_vertex", ids_of<D>(s),
                            "added element " + ids_text(s) + " repeats a vertex");
     for (VId v : s)

@@ -21,6 +21,15 @@ using Facet = std::array<VId, D>;
 
 enum class Space { world, material };
 
+// True iff a simplex names one vertex twice (only broken inputs do).
+template <int D>
+bool has_repeated_vertex(const Simplex<D>& s) {
+  for (int i = 0; i <= D; ++i)
+    for (int j = i + 1; j <= D; ++j)
+      if (s[i] == s[j]) return true;
+  return false;
+}
+
 inline const char* space_name(Space s) {
   return s == Space::world ? "world" : "material";
 }
