@@ -13,34 +13,6 @@ namespace revmesh {
 
 namespace {
 
-struct QualityStats {
-  double worst = 0, mean = 0, min_angle = 180;
-  std::size_t counted = 0;
-};
-
-template <int D>
-QualityStats quality_stats(const Mesh<D>& m, const Measure<D>& measure) {
-  QualityStats st;
-  double worst_goodness = std::numeric_limits<double>::infinity(), sum = 0;
-  std::size_t finite = 0;
-  for (EId e = 0; e < m.element_slots(); ++e) {
-    if (!m.element_alive(e)) continue;
-    const double v = measure.value(m, e);
-    ++st.counted;
-    if (measure.goodness_of(v) < worst_goodness) {
-      worst_goodness = measure.goodness_of(v);
-      st.worst = v;
-    }
-    if (std::isfinite(v)) sum += v, ++finite;
-    const auto p = m.corners(Space::world, e);
-    const double angle =
-        D == 2 ? min_angle_degrees(p[0], p[1], p[2]) : min_dihedral_degrees(p[0], p[1], p[2], p[D]);
-    st.min_angle = std::min(st.min_angle, angle);
-  }
-  st.mean = finite ? sum / finite : 0.0;
-  return st;
-}
-
 nlohmann::json violation_json(const Violation& v) {
   return {{"invariant", invariant_name(v.invariant)},
           {"kind", v.kind},
@@ -59,7 +31,7 @@ int check_dim(const CheckArgs& a, const io::RawMesh& raw, bool two_spaces) {
   MeasureConfig mc;
   mc.metric = a.metric == "dirichlet" ? Metric::dirichlet : Metric::quality;
   const Measure<D> measure(mc);
-  const QualityStats qs = quality_stats(m, measure);
+  const QualitySummary qs = summarize(m, measure, true);
   std::size_t isolated = 0;
   for (VId v = 0; v < m.vertex_slots(); ++v) isolated += m.incident(v).empty();
   const char* element_name = D == 2 ? "triangles" : "tetrahedra";

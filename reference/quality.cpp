@@ -191,4 +191,37 @@ double Measure<D>::value(const Mesh<D>& m, const Simplex<D>& s, Space sp) const 
 template class Measure<2>;
 template class Measure<3>;
 
+template <int D>
+QualitySummary summarize(const Mesh<D>& m, const Measure<D>& measure, bool angles) {
+  QualitySummary st;
+  double worst_goodness = std::numeric_limits<double>::infinity(), sum = 0;
+  std::int64_t finite = 0;
+  for (EId e = 0; e < m.element_slots(); ++e) {
+    if (!m.element_alive(e)) continue;
+    ++st.elements;
+    const double v = measure.value(m, e);
+    if (measure.goodness_of(v) < worst_goodness) {
+      worst_goodness = measure.goodness_of(v);
+      st.worst = v;
+    }
+    if (std::isfinite(v)) sum += v, ++finite;
+    const auto p = m.corners(Space::world, e);
+    if (pred::orient<D>(p.data()) <= 0) ++st.nonpositive;
+    if (angles) {
+      double a;
+      if constexpr (D == 2)
+        a = min_angle_degrees(p[0], p[1], p[2]);
+      else
+        a = min_dihedral_degrees(p[0], p[1], p[2], p[3]);
+      st.min_angle = std::min(st.min_angle, a);
+    }
+  }
+  st.vertices = m.num_vertices();
+  st.mean = finite ? sum / finite : 0.0;
+  return st;
+}
+
+template QualitySummary summarize<2>(const Mesh<2>&, const Measure<2>&, bool);
+template QualitySummary summarize<3>(const Mesh<3>&, const Measure<3>&, bool);
+
 }  // namespace revmesh

@@ -9,6 +9,7 @@
 // whose exact orientation is <= 0 never gets a positive quality or a finite energy.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -77,5 +78,16 @@ class Measure {
   double evaluate(const double* const* w, const double* const* mat) const;
   MeasureConfig config_;
 };
+
+// The figures reports print about a whole mesh, in world space.
+struct QualitySummary {
+  double worst = 0;        // in user units: the minimum q or the maximum E
+  double mean = 0;         // over elements with a finite value
+  double min_angle = 180;  // smallest angle (2D) / dihedral angle (3D), if asked for
+  std::int64_t elements = 0, vertices = 0;
+  std::int64_t nonpositive = 0;  // elements with exact orientation <= 0
+};
+template <int D>
+QualitySummary summarize(const Mesh<D>& m, const Measure<D>& measure, bool angles = false);
 
 }  // namespace revmesh

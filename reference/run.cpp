@@ -30,30 +30,6 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct PhaseStats {
-  double worst = 0, mean = 0;
-  std::int64_t elements = 0, vertices = 0, inverted = 0;
-};
-
-template <int D>
-PhaseStats phase_stats(const Mesh<D>& m, const Measure<D>& measure) {
-  PhaseStats st;
-  double worst_goodness = std::numeric_limits<double>::infinity(), sum = 0;
-  std::int64_t finite = 0;
-  for (EId e = 0; e < m.element_slots(); ++e) {
-    if (!m.element_alive(e)) continue;
-    ++st.elements;
-    const double v = measure.value(m, e);
-    if (measure.goodness_of(v) < worst_goodness)
-      worst_goodness = measure.goodness_of(v), st.worst = v;
-    if (std::isfinite(v)) sum += v, ++finite;
-    if (pred::orient<D>(m.corners(Space::world, e).data()) <= 0) ++st.inverted;
-  }
-  st.vertices = m.num_vertices();
-  st.mean = finite ? sum / finite : 0.0;
-  return st;
-}
-
 nlohmann::ordered_json counter_json(const Counter& c) {
   nlohmann::ordered_json j;
   j["applied"] = c.applied;
@@ -107,7 +83,7 @@ class Driver {
   }
   void deform_step(int k);
   bool check_step(int k, bool& injective);
-  void stats_row(int k, const char* phase, const PhaseStats& st, std::int64_t applied,
+  void stats_row(int k, const char* phase, const QualitySummary& st, std::int64_t applied,
                  std::int64_t rejected, double seconds);
   void write_frame(int k);
   void write_outputs(const RunOutcome& out, double wall);
@@ -122,7 +98,7 @@ class Driver {
   pred::ExactMeasure material_measure_;
   std::ostringstream trace_, stats_;
   std::vector<std::pair<int, std::string>> frames_;
-  PhaseStats initial_, final_;
+  QualitySummary initial_, final_;
   std::int64_t steps_done_ = 0;
   std::string error_;
 };
@@ -176,12 +152,12 @@ bool Driver<D>::check_step(int k, bool& injective) {
 }
 
 template <int D>
-void Driver<D>::stats_row(int k, const char* phase, const PhaseStats& st, std::int64_t applied,
+void Driver<D>::stats_row(int k, const char* phase, const QualitySummary& st, std::int64_t applied,
                           std::int64_t rejected, double seconds) {
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.6f", seconds);
   stats_ << k << "," << phase << "," << number(st.worst) << "," << number(st.mean) << ","
-         << st.elements << "," << st.vertices << "," << st.inverted << "," << applied << ","
+         << st.elements << "," << st.vertices << "," << st.nonpositive << "," << applied << ","
          << rejected << "," << secs << "\n";
 }
 
@@ -219,13 +195,13 @@ RunOutcome Driver<D>::run() {
   std::filesystem::create_directories(o_.out + "/frames");
   material_measure_ = total_measure(m_, Space::material);
   stats_ << "step,phase,worst,mean,elements,vertices,inverted,ops_applied,ops_rejected,seconds\n";
-  initial_ = phase_stats(m_, measure_);
+  initial_ = summarize(m_, measure_);
   if (frame_wanted(0)) write_frame(0);
   auto last_progress = Clock::now();
   for (int k = 1; k <= o_.steps; ++k) {
     auto t0 = Clock::now();
     deform_step(k);
-    stats_row(k, "deformed", phase_stats(m_, measure_), 0, 0, seconds_since(t0));
+    stats_row(k, "deformed", summarize(m_, measure_), 0, 0, seconds_since(t0));
     t0 = Clock::now();
     const auto applied0 = remesher_.stats().applied(), rejected0 = remesher_.stats().rejected();
     try {
@@ -235,7 +211,7 @@ RunOutcome Driver<D>::run() {
     }
     bool injective = true;
     if (error_.empty()) check_step(k, injective);
-    const PhaseStats st = phase_stats(m_, measure_);
+    const QualitySummary st = summarize(m_, measure_);
     stats_row(k, "remeshed", st, remesher_.stats().applied() - applied0,
               remesher_.stats().rejected() - rejected0, seconds_since(t0));
     if (!error_.empty()) {
@@ -248,12 +224,12 @@ RunOutcome Driver<D>::run() {
     if (!o_.undo && o_.trace.empty()) m_.clear_journal();  // no history wanted
     if (!o_.quiet && seconds_since(last_progress) > 1.0) {
       std::cerr << "step " << k << "/" << o_.steps << ": worst " << number(st.worst) << ", "
-                << st.elements << " elements, " << st.inverted << " inverted, "
+                << st.elements << " elements, " << st.nonpositive << " inverted, "
                 << remesher_.stats().applied() << " operations kept\n";
       last_progress = Clock::now();
     }
   }
-  final_ = phase_stats(m_, measure_);
+  final_ = summarize(m_, measure_);
   {
     io::RawMesh raw = to_raw(m_, true);
     for (EId e = 0; e < m_.element_slots(); ++e)
@@ -310,13 +286,13 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   j["control_mesh"] = !o_.no_control_mesh;
   j["seed"] = o_.seed;
   j["steps_completed"] = steps_done_;
-  auto phase_json = [](const PhaseStats& s) {
+  auto phase_json = [](const QualitySummary& s) {
     nlohmann::ordered_json p;
     p["elements"] = s.elements;
     p["vertices"] = s.vertices;
     p["worst"] = std::isfinite(s.worst) ? nlohmann::ordered_json(s.worst) : "inf";
     p["mean"] = s.mean;
-    p["inverted"] = s.inverted;
+    p["inverted"] = s.nonpositive;
     return p;
   };
   j["initial"] = phase_json(initial_);
