@@ -8,7 +8,8 @@
 //   - every new or changed element is positive in material space (the control mesh),
 //   - every new element is positive in world space, and no changed element becomes
 //     non-positive (inverted elements left by a deformation may only disappear),
-//   - the worst world goodness of the changed region strictly improves;
+//   - the worst world goodness of the changed region strictly improves,
+//   - no touched interior vertex's star, all positive, wraps around it more than once;
 // otherwise the transaction rolls back. Nobody writes inverse code.
 #pragma once
 
