@@ -145,10 +145,12 @@ TEST(Checker, OperationFootprintMeasureAndBoundary) {
 
 TEST(Checker, TotalMeasureIsExact) {
   auto m = fixtures::grid3(2, 3, 4);
-  pred::ExactMeasure expected;
+  // The 2 x 3 x 4 box has volume 24: six tetrahedra of volume 2 * 3 * 4 / 6 = 4.
   const double o[3] = {0, 0, 0}, x[3] = {2, 0, 0}, y[3] = {0, 3, 0}, z[3] = {0, 0, 4};
-  expected.add_tetrahedron(o, x, y, z);  // 24 / 6 = 4; the box is 24 = 6 of these
   pred::ExactMeasure six;
   for (int i = 0; i < 6; ++i) six.add_tetrahedron(o, x, y, z);
   EXPECT_TRUE(total_measure(m, Space::world) == six);
+  pred::ExactMeasure five;
+  for (int i = 0; i < 5; ++i) five.add_tetrahedron(o, x, y, z);
+  EXPECT_FALSE(total_measure(m, Space::world) == five);
 }

@@ -46,7 +46,7 @@ TEST(Mesh, FacetFollowedByOppositeVertexKeepsOrientation) {
 TEST(Mesh, EdgeRingAroundSevenTets) {
   auto m = fixtures::around_edge(7);
   EXPECT_EQ(m.elements_around_edge(0, 1).size(), 7u);
-  EXPECT_FALSE(m.is_boundary_vertex(0) && false);
+  EXPECT_TRUE(m.is_boundary_vertex(0)) << "the ring is one layer: every vertex is on the boundary";
   for (EId e = 0; e < 7; ++e) {
     int interior = 0;
     for (int i = 0; i < 4; ++i) interior += m.neighbor(e, i) != kNone;
