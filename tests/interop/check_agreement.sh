@@ -198,8 +198,8 @@ def write_medit(path, pts, cells, dim, raw_nodes=None):
             f.write(" ".join(str(v + 1) for v in c) + " 0\n")
         f.write("End\n")
 
-def orient(p):
-    p = [[Fraction(x) for x in q] for q in p]
+def det(p):
+    """det[p1 - p0, p2 - p0 (, p3 - p0)] in whatever arithmetic the coordinates carry."""
     a = p[0]
     m = [[q[k] - a[k] for k in range(len(a))] for q in p[1:]]
     if len(a) == 2:
@@ -208,14 +208,11 @@ def orient(p):
             - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
 
-def naive(p):
-    a = p[0]
-    m = [[q[k] - a[k] for k in range(len(a))] for q in p[1:]]
-    if len(a) == 2:
-        return m[0][0] * m[1][1] - m[0][1] * m[1][0]
-    return (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+def orient(p):  # exact: doubles convert to Fractions without rounding
+    return det([[Fraction(x) for x in q] for q in p])
+
+def naive(p):  # plain doubles, rounding at every step
+    return det(p)
 
 def sign(x):
     return (x > 0) - (x < 0)
