@@ -45,9 +45,11 @@ int count_world_nonpositive(const Mesh<D>& m) {
   return n;
 }
 
-// One random 2D operation at a random place. Returns its reason.
-Reason random_operation(Remesher<2>& r, const Mesh<2>& m, int& kind) {
-  kind = *rc::gen::inRange(0, 4);
+// One random operation at a random place. Returns its reason. Kinds: 0 flip (2D) /
+// edge removal (3D), 1 contraction, 2 insertion, 3 smoothing, 4 2-3 flip (3D).
+template <int D>
+Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind) {
+  kind = *rc::gen::inRange(0, D == 2 ? 4 : 5);
   std::vector<EId> alive;
   for (EId e = 0; e < m.element_slots(); ++e)
     if (m.element_alive(e)) alive.push_back(e);
@@ -57,76 +59,110 @@ Reason random_operation(Remesher<2>& r, const Mesh<2>& m, int& kind) {
     for (EId f : alive)
       if (r.measure().goodness(m, f) < r.measure().goodness(m, e)) e = f;
   const auto s = m.element(e);
-  int i = *rc::gen::inRange(0, 3);
-  const int j = (i + 1 + *rc::gen::inRange(0, 2)) % 3;
+  int i = *rc::gen::inRange(0, D + 1);
+  const int j = (i + 1 + *rc::gen::inRange(0, D)) % (D + 1);
   if (kind == 3)  // smoothing: prefer an interior vertex of e
-    for (int k = 0; k < 3; ++k)
-      if (!m.is_boundary_vertex(s[(i + k) % 3])) {
-        i = (i + k) % 3;
+    for (int k = 0; k <= D; ++k)
+      if (!m.is_boundary_vertex(s[(i + k) % (D + 1)])) {
+        i = (i + k) % (D + 1);
         break;
       }
   switch (kind) {
     case 0:
-      return r.flip_edge(s[i], s[j]);
+      if constexpr (D == 2)
+        return r.flip_edge(s[i], s[j]);
+      else
+        return r.remove_edge(s[i], s[j]);
     case 1:
       return r.contract_edge(s[i], s[j]);
     case 2:
       return r.insert_vertex(e);
-    default:
+    case 3:
       return r.smooth_vertex(s[i]);
+    default:
+      if constexpr (D == 3) {
+        const Facet<3> f = m.facet(e, i);
+        return r.flip23(f[0], f[1], f[2]);
+      }
+      return Reason::ok;
   }
 }
 
-const char* kind_name(int k) {
-  static const char* names[] = {"flip", "contraction", "insertion", "smoothing"};
-  return names[k];
+const char* kind_name(int dim, int k) {
+  static const char* names[] = {"flip", "contraction", "insertion", "smoothing", "flip23"};
+  return dim == 3 && k == 0 ? "edge_removal" : names[k];
+}
+
+template <int D>
+Measure<D> random_measure() {
+  MeasureConfig c;
+  if (D == 3 && *rc::gen::arbitrary<bool>()) c.metric = Metric::dirichlet;
+  return Measure<D>(c);
+}
+
+template <int D>
+double random_threshold(const Measure<D>& q) {
+  return q.is_energy() ? *rc::gen::element(8.0, 20.0, 45.0) : *rc::gen::element(0.3, 0.5, 0.8, 1.0);
 }
 
 }  // namespace
 
 // Every single operation, applied anywhere its precondition allows, keeps I1–I4 (the
 // checker in full mode runs inside attempt()), and its undo restores the snapshot.
-RC_GTEST_PROP(Operations, KeepInvariantsAndUndoToSnapshot, ()) {
-  Mesh<2> m = random_mesh<2>();
+template <int D>
+void keep_invariants_and_undo() {
+  Mesh<D> m = random_mesh<D>(D == 2 ? 5 : 3);
   RC_ASSERT(check_mesh(m).ok());
   random_world_motion(m, *rc::gen::element(0.0, 0.2, 0.5));
   m.clear_journal();
-  const Mesh<2> snapshot = m;
+  const Mesh<D> snapshot = m;
   const int inverted_before = count_world_nonpositive(m);
   RemeshConfig cfg;
   cfg.verify = VerifyMode::full;
-  cfg.threshold = *rc::gen::element(0.3, 0.5, 0.8, 1.0);
-  Remesher<2> r(m, Measure<2>(), cfg);
+  const Measure<D> q = random_measure<D>();
+  cfg.threshold = random_threshold(q);
+  Remesher<D> r(m, q, cfg);
   int kind = 0;
   Reason why = Reason::ok;
   try {
     why = random_operation(r, m, kind);
   } catch (const InvariantViolation& v) {
     RC_LOG() << medit_text(snapshot);
-    RC_FAIL(std::string(kind_name(kind)) + ": " + v.what());
+    RC_FAIL(std::string(kind_name(D, kind)) + ": " + v.what());
   }
-  RC_TAG(kind_name(kind), reason_name(why));
+  RC_TAG(D, kind_name(D, kind), reason_name(why));
   std::string problem;
   if (!material_and_manifold_ok(m, problem)) {
     RC_LOG() << medit_text(snapshot);
-    RC_FAIL(std::string(kind_name(kind)) + " left: " + problem);
+    RC_FAIL(std::string(kind_name(D, kind)) + " left: " + problem);
   }
   RC_ASSERT(count_world_nonpositive(m) <= inverted_before);
+  RC_ASSERT(total_measure(m, Space::material) == total_measure(snapshot, Space::material));
   if (why != Reason::ok) RC_ASSERT(m.first_difference(snapshot) == std::string());
   m.undo_to(0);
   RC_ASSERT(m.first_difference(snapshot) == std::string());
 }
 
-// A whole run — random mesh, a sequence of random deformations, remeshing after each —
-// followed by a full undo restores connectivity, ids and both spaces bit-for-bit (I5).
-RC_GTEST_PROP(Runs, FullUndoRestoresTheInput, ()) {
-  Mesh<2> m = random_mesh<2>(4);
-  const Mesh<2> input = m;
+// Every single operation, applied anywhere its precondition allows, keeps I1–I4 (the
+// checker in full mode runs inside attempt()), and its undo restores the snapshot.
+RC_GTEST_PROP(Operations, KeepInvariantsAndUndoToSnapshot, ()) {
+  if (*rc::gen::arbitrary<bool>())
+    keep_invariants_and_undo<3>();
+  else
+    keep_invariants_and_undo<2>();
+}
+
+template <int D>
+void full_undo_restores_the_input() {
+  Mesh<D> m = random_mesh<D>(D == 2 ? 4 : 3);
+  const Mesh<D> input = m;
   RemeshConfig cfg;
   cfg.verify = *rc::gen::element(VerifyMode::off, VerifyMode::local);
-  cfg.threshold = *rc::gen::element(0.2, 0.5, 0.7);
+  const Measure<D> q = random_measure<D>();
+  cfg.threshold =
+      q.is_energy() ? *rc::gen::element(8.0, 20.0, 45.0) : *rc::gen::element(0.2, 0.5, 0.7);
   cfg.iterations = *rc::gen::inRange(1, 4);
-  Remesher<2> r(m, Measure<2>(), cfg);
+  Remesher<D> r(m, q, cfg);
   const int steps = *rc::gen::inRange(1, 6);
   for (int k = 0; k < steps; ++k) {
     random_world_motion(m, *rc::gen::element(0.1, 0.3, 0.6));
@@ -140,11 +176,20 @@ RC_GTEST_PROP(Runs, FullUndoRestoresTheInput, ()) {
     RC_ASSERT(material_and_manifold_ok(m, problem));
     RC_ASSERT(total_measure(m, Space::material) == total_measure(input, Space::material));
   }
-  RC_TAG(steps, r.stats().applied() > 0 ? "operations kept" : "nothing kept");
+  RC_TAG(D, steps, r.stats().applied() > 0 ? "operations kept" : "nothing kept");
   m.undo_to(0);
   const std::string diff = m.first_difference(input);
   if (!diff.empty()) RC_LOG() << medit_text(input);
   RC_ASSERT(diff == std::string());
+}
+
+// A whole run — random mesh, a sequence of random deformations, remeshing after each —
+// followed by a full undo restores connectivity, ids and both spaces bit-for-bit (I5).
+RC_GTEST_PROP(Runs, FullUndoRestoresTheInput, ()) {
+  if (*rc::gen::arbitrary<bool>())
+    full_undo_restores_the_input<3>();
+  else
+    full_undo_restores_the_input<2>();
 }
 
 // The remesher never makes the worst world goodness of the touched region worse, and
@@ -159,7 +204,9 @@ RC_GTEST_PROP(Operations, ImproveTheirRegionAndKeepMaterialPositive, ()) {
   cfg.verify = VerifyMode::off;
   cfg.threshold = *rc::gen::element(0.5, 0.8);
   int checked = 0;
-  Remesher<2> r(m, q, cfg, [&](const char*, std::size_t begin) {
+  // In 2D every kept top-level operation is one traced piece: describe() sees each.
+  Remesher<2>::Observer each_operation;
+  each_operation.describe = [&](const char*, std::size_t begin) {
     const Footprint<2> fp = footprint_since(m, begin);
     double before = std::numeric_limits<double>::infinity(), after = before;
     auto value = [&](const Simplex<2>& s, bool old) {
@@ -185,7 +232,9 @@ RC_GTEST_PROP(Operations, ImproveTheirRegionAndKeepMaterialPositive, ()) {
     }
     RC_ASSERT(after > before);
     ++checked;
-  });
+    return std::string();
+  };
+  Remesher<2> r(m, q, cfg, each_operation);
   r.remesh_step();
   RC_TAG(checked > 0 ? "operations kept" : "nothing kept");
 }
@@ -273,6 +322,7 @@ RC_GTEST_PROP(Checker, ReportsEachMutation, ()) {
 // Determinism: the same input, flags and seed give byte-identical outputs.
 RC_GTEST_PROP(Runs, SameSeedSameBytes, ()) {
   RunOptions o;
+  o.mesh = "builtin:rect";
   o.deform = *rc::gen::element<std::string>("stretch", "compress", "bend");
   o.amount = o.deform == "stretch" ? 1.4 : o.deform == "compress" ? 0.7 : 45.0;
   o.steps = *rc::gen::inRange(2, 12);

@@ -37,8 +37,12 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   auto* r = app.add_subcommand("run", "deform a mesh step by step and remesh after each step");
-  r->add_option("--mesh", run.mesh, "input mesh (default: the thesis's rectangle, 2x1, h 0.2)");
-  r->add_option("--deform", run.deform, "stretch | compress | twist | bend | keyframes:FILE");
+  r->add_option("--mesh", run.mesh,
+                "input mesh file, or builtin:bar (the default: the thesis's bar, 1x1x3, "
+                "h 0.25) or builtin:rect (the thesis's rectangle, 2x1, h 0.2)");
+  r->add_option("--deform", run.deform,
+                "stretch | compress | twist | bend | keyframes:FILE (default: twist in 3D, "
+                "stretch in 2D)");
   r->add_option("--amount", run.amount,
                 "factor (stretch 1.5, compress 0.66) or angle in degrees (twist 180, bend 90)");
   r->add_option("--steps", run.steps, "number of deformation steps (default 100)");

@@ -22,6 +22,7 @@ namespace revmesh {
 namespace {
 RunOptions thesis_2d(const std::string& deform, double amount, const std::string& out) {
   RunOptions o;
+  o.mesh = "builtin:rect";
   o.deform = deform;
   o.amount = amount;
   o.steps = 100;

@@ -1,5 +1,5 @@
-// Edge contraction (2D), as a half-edge collapse: vertex `gone` is merged into vertex
-// `keep`, which stays where it is in both spaces; then `keep` is smoothed.
+// Edge contraction (2D; the collapse is shared with 3D), as a half-edge collapse: vertex `gone` is
+// merged into vertex `keep`, which stays where it is in both spaces; then `keep` is smoothed.
 //
 //      x-----x                x-----x
 //      |\   /|                |\   /|
@@ -63,15 +63,17 @@ Reason Remesher<2>::can_contract_edge(VId keep, VId gone) const {
   return Reason::ok;
 }
 
-template <>
-Reason Remesher<2>::contract_edge(VId keep, VId gone) {
+// The collapse itself is the same in 2D and 3D; only the precondition differs (the 3D
+// one is in op3_contract.cpp).
+template <int D>
+Reason Remesher<D>::contract_edge(VId keep, VId gone) {
   return attempt("contraction", [&] {
     const Reason why = can_contract_edge(keep, gone);
     if (why != Reason::ok) return why;
     const std::vector<EId> star = m_.incident(gone);  // copy: the list changes below
-    std::vector<Simplex<2>> reattached;
+    std::vector<Simplex<D>> reattached;
     for (EId e : star) {
-      Simplex<2> s = m_.element(e);
+      Simplex<D> s = m_.element(e);
       m_.remove_element(e);
       if (std::find(s.begin(), s.end(), keep) != s.end()) continue;  // on the edge
       std::replace(s.begin(), s.end(), gone, keep);
@@ -84,5 +86,8 @@ Reason Remesher<2>::contract_edge(VId keep, VId gone) {
     return Reason::ok;
   });
 }
+
+template Reason Remesher<2>::contract_edge(VId, VId);
+template Reason Remesher<3>::contract_edge(VId, VId);
 
 }  // namespace revmesh

@@ -38,16 +38,43 @@ void Remesher<D>::merge_touched(std::vector<EId>& A) const {
   A.insert(A.end(), last_touched_.begin(), last_touched_.end());
 }
 
-// Algorithm 2: try to flip every edge of A; keep a flip only if it improves.
+// Algorithm 2 (2D): try to flip every edge of A; keep a flip only if it improves.
+// Algorithm 4 (3D): for every tet of A, try to remove each of its edges (3-2 flip or
+// edge removal); if none went, try a 2-3 flip of each of its faces.
 template <int D>
 bool Remesher<D>::topological_pass(std::vector<EId>& A) {
   bool changed = false;
-  for (const auto& [a, b] : edges_of(m_, A)) {
-    const Reason r = flip_edge(a, b);
-    in_pass("topological", r);
-    if (r == Reason::ok) {
-      changed = true;
-      merge_touched(A);
+  if constexpr (D == 2) {
+    for (const auto& [a, b] : edges_of(m_, A)) {
+      const Reason r = flip_edge(a, b);
+      in_pass("topological", r);
+      if (r == Reason::ok) {
+        changed = true;
+        merge_touched(A);
+      }
+    }
+  } else {
+    const std::vector<EId> current = A;
+    for (EId t : current) {
+      if (!m_.element_alive(t)) continue;
+      const Simplex<3> s = m_.element(t);
+      bool removed = false;
+      for (int i = 0; i < 4 && !removed; ++i)
+        for (int j = i + 1; j < 4 && !removed; ++j) {
+          const Reason r = remove_edge(s[i], s[j]);
+          in_pass("topological", r);
+          removed = r == Reason::ok;
+        }
+      for (int i = 0; i < 4 && !removed; ++i) {
+        const Facet<3> f = m_.facet(t, i);
+        const Reason r = flip23(f[0], f[1], f[2]);
+        in_pass("topological", r);
+        removed = r == Reason::ok;
+      }
+      if (removed) {
+        changed = true;
+        merge_touched(A);
+      }
     }
   }
   keep_alive_unique(m_, A);
@@ -142,5 +169,6 @@ std::size_t Remesher<D>::remesh_step() {
 }
 
 template class Remesher<2>;
+template class Remesher<3>;
 
 }  // namespace revmesh

@@ -89,24 +89,41 @@ void Remesher<D>::in_pass(const char* pass, Reason r) {
 }
 
 template <int D>
-Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutate) {
+void Remesher<D>::flush_piece(Open& o) {
+  if (observer_.describe && m_.mark() > o.unflushed)
+    pending_.push_back(observer_.describe(o.op, o.unflushed));
+  o.unflushed = m_.mark();
+}
+
+template <int D>
+Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutate,
+                            bool nested_pieces) {
   const std::size_t begin = m_.mark();
+  const bool reported = open_.empty() || (open_.back().reported && open_.back().split);
+  if (reported && !open_.empty()) flush_piece(open_.back());  // the enclosing piece so far
+  open_.push_back({op, begin, reported, nested_pieces});
   Transaction<Mesh<D>> tx(m_);
-  ++depth_;
-  Reason r;
-  try {
-    r = mutate();
-  } catch (...) {
-    --depth_;
-    throw;
-  }
-  --depth_;
+  // Destroyed before tx: closes this operation; unless kept, forgets its pieces (tx then
+  // rolls the journal back to `begin`, where the enclosing piece was flushed).
+  struct Close {
+    Remesher& r;
+    std::size_t pending_before;
+    bool kept = false;
+    ~Close() {
+      r.open_.pop_back();
+      if (!kept) r.pending_.resize(pending_before);
+    }
+  } close{*this, pending_.size()};
+  const bool top_level = open_.size() == 1;
+  Reason r = mutate();
   // The change as plain data, judged and (in local mode) verified from the same copy.
   const Footprint<D> fp = footprint_since(m_, begin);
   if (r == Reason::ok) r = judge(fp);
   note(op, r);
   if (r != Reason::ok) return r;  // the transaction rolls back
-  if (cfg_.verify != VerifyMode::off) {
+  // A nested operation (the smoothing inside an insertion, say) sees its enclosing
+  // operation half done; the enclosing one verifies the whole change when it ends.
+  if (cfg_.verify != VerifyMode::off && top_level) {
     const CheckReport rep = cfg_.verify == VerifyMode::full
                                 ? check_mesh(m_, CheckOptions{true, true, true, 5})
                                 : check_operation(m_, fp);
@@ -126,7 +143,15 @@ Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutat
           std::string("operation ") + op + " broke an invariant:\n" + relevant.summary(), relevant);
   }
   tx.commit();
-  if (depth_ == 0 && observer_) observer_(op, begin);
+  close.kept = true;
+  if (!reported) return Reason::ok;  // part of the enclosing operation's piece
+  flush_piece(open_.back());
+  if (top_level) {
+    if (observer_.commit && !pending_.empty()) observer_.commit(pending_);
+    pending_.clear();
+  } else {
+    open_[open_.size() - 2].unflushed = m_.mark();
+  }
   return Reason::ok;
 }
 
@@ -203,13 +228,18 @@ bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const
 }
 
 // The passes (passes.cpp) instantiate the class; these are the members defined here.
-template double Remesher<2>::worst_goodness(const std::vector<EId>&) const;
-template bool Remesher<2>::is_bad_goodness(double) const;
-template void Remesher<2>::note(const char*, Reason);
-template void Remesher<2>::in_pass(const char*, Reason);
-template Reason Remesher<2>::attempt(const char*, const std::function<Reason()>&);
-template Reason Remesher<2>::judge(const Footprint<2>&);
-template bool Remesher<2>::interpolate_material(const std::vector<EId>&, const Point<2>&,
-                                                Point<2>&) const;
+#define REVMESH_REMESHER_MEMBERS(D)                                                         \
+  template double Remesher<D>::worst_goodness(const std::vector<EId>&) const;               \
+  template bool Remesher<D>::is_bad_goodness(double) const;                                 \
+  template void Remesher<D>::note(const char*, Reason);                                     \
+  template void Remesher<D>::in_pass(const char*, Reason);                                  \
+  template void Remesher<D>::flush_piece(Open&);                                            \
+  template Reason Remesher<D>::attempt(const char*, const std::function<Reason()>&, bool);  \
+  template Reason Remesher<D>::judge(const Footprint<D>&);                                  \
+  template bool Remesher<D>::interpolate_material(const std::vector<EId>&, const Point<D>&, \
+                                                  Point<D>&) const;
+REVMESH_REMESHER_MEMBERS(2)
+REVMESH_REMESHER_MEMBERS(3)
+#undef REVMESH_REMESHER_MEMBERS
 
 }  // namespace revmesh

@@ -81,9 +81,19 @@ class InvariantViolation : public std::runtime_error {
 template <int D>
 class Remesher {
  public:
-  // Called after each committed top-level operation with its name and the journal mark
-  // at its start (the footprint of [begin, now) is the operation).
-  using Observer = std::function<void(const char* op, std::size_t begin)>;
+  // Tracing. A kept top-level operation is reported as one piece, or, if it asks for it
+  // (attempt(..., true): the 3D insertion), in pieces, in order: its own changes and,
+  // separately, each nested operation it kept (the smoothing and the flips after a 3D
+  // insertion), so that every piece is one operation of one shape that leaves a valid
+  // mesh. (A 3D contraction keeps its smoothing in its piece: the collapse alone may
+  // leave a tet that only the smoothing makes positive.) describe(op, begin) is called
+  // when a piece ends, for the journal range [begin, now), with the mesh as the piece
+  // left it; the texts go to commit() in order when the top-level operation is kept, and
+  // are dropped if it rolls back.
+  struct Observer {
+    std::function<std::string(const char* op, std::size_t begin)> describe;
+    std::function<void(const std::vector<std::string>& pieces)> commit;
+  };
 
   Remesher(Mesh<D>& m, Measure<D> measure, RemeshConfig cfg, Observer observer = {})
       : m_(m), measure_(measure), cfg_(cfg), observer_(std::move(observer)) {}
@@ -109,6 +119,14 @@ class Remesher {
   Reason can_smooth_vertex(VId v) const;
   Reason smooth_vertex(VId v);
 
+  // ---- 3D operations (op3_*.cpp) ------------------------------------------------------
+  // 2-3 flip of the face a-b-c shared by two tets: three tets around the new edge d-e.
+  Reason can_flip23(VId a, VId b, VId c) const;
+  Reason flip23(VId a, VId b, VId c);
+  // Edge removal of the interior edge a-b with n tets around it (3 <= n <= max_ring):
+  // the 2n-4 tets of the best triangulation of its ring (a 3-2 flip when n = 3).
+  Reason remove_edge(VId a, VId b);
+
   // ---- shared helpers -----------------------------------------------------------------
   // World goodness of the worst alive element of A (+inf if none).
   double worst_goodness(const std::vector<EId>& A) const;
@@ -121,7 +139,8 @@ class Remesher {
 
   // Runs mutate() in a transaction; keeps the change only if mutate() returns ok and
   // the footprint passes the acceptance rule (and the verification). Public for tests.
-  Reason attempt(const char* op, const std::function<Reason()>& mutate);
+  // With nested_pieces, the nested operations it keeps are traced as pieces of their own.
+  Reason attempt(const char* op, const std::function<Reason()>& mutate, bool nested_pieces = false);
 
   // Material position of a world point, by barycentric interpolation through the
   // element of `candidates` that contains it in world space (exact containment test).
@@ -134,20 +153,35 @@ class Remesher {
   void note(const char* op, Reason r);
   void in_pass(const char* pass, Reason r);
   void merge_touched(std::vector<EId>& A) const;
+  // Where smooth_vertex() moves v: the average of its neighbours (2D) or the Chebyshev
+  // centre of its star (3D). False if there is none.
+  bool smoothing_target(VId v, Point<D>& target) const;
 
   Mesh<D>& m_;
   Measure<D> measure_;
   RemeshConfig cfg_;
   Observer observer_;
   RemeshStats stats_;
-  int depth_ = 0;
+  // The operations under way, outermost first, each with the journal mark from which its
+  // changes are not yet described (see Observer), and the pieces described so far.
+  struct Open {
+    const char* op;
+    std::size_t unflushed;
+    bool reported;  // a piece of its own (else part of an enclosing operation's piece)
+    bool split;     // its nested operations are pieces of their own
+  };
+  void flush_piece(Open& o);
+  std::vector<Open> open_;
+  std::vector<std::string> pending_;
   std::vector<EId> last_touched_;
 };
 
 }  // namespace revmesh
 
 namespace revmesh {
-// The 2D operations are specializations (op_*.cpp); the 3D ones come with the 3D issue.
+// Operations whose geometry differs by dimension are specializations: 2D in op_*.cpp,
+// 3D in op3_*.cpp. contract_edge() and smooth_vertex() are shared (op_contract.cpp,
+// op_smooth.cpp) and differ only in their precondition and smoothing target.
 template <>
 Reason Remesher<2>::can_flip_edge(VId a, VId b) const;
 template <>
@@ -155,11 +189,15 @@ Reason Remesher<2>::flip_edge(VId a, VId b);
 template <>
 Reason Remesher<2>::can_contract_edge(VId keep, VId gone) const;
 template <>
-Reason Remesher<2>::contract_edge(VId keep, VId gone);
+Reason Remesher<3>::can_contract_edge(VId keep, VId gone) const;
 template <>
 Reason Remesher<2>::insert_vertex(EId t);
 template <>
-Reason Remesher<2>::can_smooth_vertex(VId v) const;
+Reason Remesher<3>::insert_vertex(EId t);
 template <>
-Reason Remesher<2>::smooth_vertex(VId v);
+Reason Remesher<3>::can_flip23(VId a, VId b, VId c) const;
+template <>
+Reason Remesher<3>::flip23(VId a, VId b, VId c);
+template <>
+Reason Remesher<3>::remove_edge(VId a, VId b);
 }  // namespace revmesh

@@ -51,8 +51,7 @@ class Driver {
         input_(to_mesh<D>(raw)),
         m_(input_),
         measure_(measure_config()),
-        remesher_(m_, measure_, remesh_config(),
-                  [this](const char* op, std::size_t begin) { on_commit(op, begin); }),
+        remesher_(m_, measure_, remesh_config(), tracer()),
         phi_(o.deform, amount(), input_) {}
 
   RunOutcome run();
@@ -78,8 +77,15 @@ class Driver {
   }
   double amount() const { return *o_.amount; }
 
-  void on_commit(const char* op, std::size_t begin) {
-    if (!o_.trace.empty()) trace_ << trace_line<D>(op, footprint_since(m_, begin), m_) << "\n";
+  // Trace lines: one per piece of each kept operation (Remesher::Observer).
+  typename Remesher<D>::Observer tracer() {
+    if (o_.trace.empty()) return {};
+    return {[this](const char* op, std::size_t begin) {
+              return trace_line<D>(op, footprint_since(m_, begin), m_);
+            },
+            [this](const std::vector<std::string>& pieces) {
+              for (const auto& line : pieces) trace_ << line << "\n";
+            }};
   }
   void deform_step(int k);
   bool check_step(int k, bool& injective);
@@ -314,16 +320,8 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
 
 template <int D>
 RunOutcome run_dim(const RunOptions& o, io::RawMesh raw) {
-  if constexpr (D == 3) {
-    (void)o;
-    (void)raw;
-    throw UsageError(
-        "the tetrahedral remesher is not implemented yet; 3D meshes can be checked "
-        "(revmesh check) but not run");
-  } else {
-    Driver<D> driver(o, std::move(raw));
-    return driver.run();
-  }
+  Driver<D> driver(o, std::move(raw));
+  return driver.run();
 }
 
 }  // namespace
@@ -331,12 +329,15 @@ RunOutcome run_dim(const RunOptions& o, io::RawMesh raw) {
 RunOutcome run_driver(const RunOptions& in) {
   RunOptions o = in;
   io::RawMesh raw;
-  if (o.mesh.empty()) {
-    raw = generate_rect(RectOptions{});
+  if (o.mesh.empty() || o.mesh == "builtin:bar") {
+    raw = generate_box(BoxOptions{});  // the thesis's bar, 1 x 1 x 3, h 0.25
+  } else if (o.mesh == "builtin:rect") {
+    raw = generate_rect(RectOptions{});  // the thesis's rectangle, 2 x 1, h 0.2
   } else {
     raw = io::read_mesh(o.mesh);
   }
   const int D = raw.dim;
+  if (o.deform.empty()) o.deform = D == 2 ? "stretch" : "twist";
   if (o.metric.empty()) o.metric = D == 2 ? "quality" : "dirichlet";
   if (!o.threshold) o.threshold = o.metric == "dirichlet" ? 45.0 : 0.5;
   if (!o.amount) {

@@ -9,8 +9,8 @@
 namespace revmesh {
 
 struct RunOptions {
-  std::string mesh;  // empty: the built-in default
-  std::string deform = "stretch";
+  std::string mesh;    // empty: the built-in bar; also builtin:bar, builtin:rect
+  std::string deform;  // empty: twist in 3D, stretch in 2D
   std::optional<double> amount;
   int steps = 100;
   std::string move;    // all | boundary (default: boundary in 2D, all in 3D)

@@ -15,6 +15,7 @@ revmesh_test(test_io unit reference/test_io.cpp)
 revmesh_test(test_mesh unit reference/test_mesh.cpp reference/test_quality.cpp)
 revmesh_test(test_checker unit invariants/test_checker.cpp)
 revmesh_test(test_ops2d unit reference/test_ops2d.cpp)
+revmesh_test(test_ops3d unit reference/test_ops3d.cpp)
 revmesh_test(test_run unit reference/test_run.cpp)
 
 # Mesh-file interop with meshio, gmsh and tetgen (scripts/interop_io.sh, helper tools/io_tool).

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "fixtures.hpp"
@@ -356,6 +357,45 @@ TEST(ReplayRuns, RevmeshTracesReplayCleanly) {
     }
     for (const auto& l : r.results) EXPECT_TRUE(l.kind.empty()) << l.line << " " << l.kind;
   }
+}
+
+// The thesis's bar twisted with its surface driven (section 5.2.2.1): every kind of 3D
+// operation the remesher has must appear in the trace, and the trace must replay
+// cleanly, forwards and reversed.
+TEST(ReplayRuns, RevmeshTracesReplayCleanly3D) {
+  const fs::path dir = scratch("run3d");
+  io::write_mesh((dir / "in.vtu").string(), generate_box(BoxOptions{}));
+  RunOptions o;
+  o.mesh = (dir / "in.vtu").string();
+  o.deform = "twist";
+  o.amount = 180;
+  o.steps = 36;
+  o.move = "boundary";
+  o.trace = (dir / "trace.jsonl").string();
+  o.out = (dir / "out").string();
+  o.frames = "none";
+  o.quiet = true;
+  ASSERT_EQ(run_driver(o).exit_code, 0);
+  std::map<std::string, int> ops;
+  for (bool reverse : {false, true}) {
+    ReplayOptions opt;
+    opt.reverse = reverse;
+    const ReplayReport r = replay_files(o.mesh, o.trace, opt);
+    EXPECT_TRUE(r.ok()) << headline(r) << " " << (r.failure() ? r.failure()->message : "");
+    EXPECT_EQ(r.reversed, reverse);
+    if (reverse) {
+      EXPECT_TRUE(r.restored) << r.restore_difference;
+    }
+    for (const auto& l : r.results) EXPECT_TRUE(l.kind.empty()) << l.line << " " << l.kind;
+  }
+  std::ifstream in(o.trace);
+  for (std::string line; std::getline(in, line);) {
+    const auto colon = line.find("\"op\":\"") + 6;
+    ++ops[line.substr(colon, line.find('"', colon) - colon)];
+  }
+  EXPECT_EQ(ops["deform"], 36);
+  for (const char* op : {"flip32", "edge_removal", "contraction", "insertion", "smoothing"})
+    EXPECT_GT(ops[op], 0) << op;
 }
 
 // ---- the command line ---------------------------------------------------------------

@@ -98,6 +98,7 @@ INSTANTIATE_TEST_SUITE_P(Thesis2D, RunEndToEnd,
 TEST(RunEndToEnd, CompressRemovesElements) {
   const fs::path dir = scratch("compress_count");
   RunOptions o;
+  o.mesh = "builtin:rect";
   o.deform = "compress";
   o.amount = 0.66;
   o.steps = 50;
@@ -115,6 +116,7 @@ TEST(RunEndToEnd, SameFlagsSameBytes) {
   for (int k = 0; k < 2; ++k) {
     const fs::path dir = scratch("determinism" + std::to_string(k));
     RunOptions o;
+    o.mesh = "builtin:rect";
     o.deform = "compress";
     o.amount = 0.7;
     o.steps = 30;
