@@ -47,8 +47,8 @@ int main(int argc, char** argv) {
                 "factor (stretch 1.5, compress 0.66) or angle in degrees (twist 180, bend 90)");
   r->add_option("--steps", run.steps, "number of deformation steps (default 100)");
   r->add_option("--move", run.move,
-                "vertices the deformation drives (default: boundary in 2D, "
-                "all in 3D)")
+                "vertices the deformation drives: boundary (default; the thesis's set-up, "
+                "interior vertices move only by smoothing) or all")
       ->check(CLI::IsMember({"all", "boundary"}));
   r->add_option("--metric", run.metric, "quality (2D default) or dirichlet (3D default)")
       ->check(CLI::IsMember({"quality", "dirichlet"}));
@@ -73,7 +73,10 @@ int main(int argc, char** argv) {
 
   std::string experiment, experiment_out;
   auto* x = app.add_subcommand("experiment", "re-run one of the thesis's experiments");
-  x->add_option("name", experiment, "2d-stretch | 2d-compress | 2d-threshold")->required();
+  x->add_option("name", experiment,
+                "2d-stretch | 2d-compress | 2d-threshold | 3d-twist-threshold | "
+                "3d-twist-timesteps | 3d-stretch-threshold | 3d-control-mesh")
+      ->required();
   x->add_option("--out", experiment_out, "output directory (default out/NAME)");
 
   ReplayArgs replay;

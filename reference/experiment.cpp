@@ -3,8 +3,15 @@
 //   2d-stretch    section 5.1.1: the rectangle stretched to 1.5x, boundary vertices driven
 //   2d-compress   section 5.1.2: the rectangle compressed to 0.66x
 //   2d-threshold  section 5.1.3: the compress set-up for q_min = 0.1, 0.2, ..., 0.7
-// Each run writes what `revmesh run` writes; then scripts/plot_experiment.py (if
-// /usr/bin/python3 with matplotlib is there) draws the PNG figures.
+//   3d-twist-threshold   5.2.2.1: the bar twisted 180 degrees in 360 steps, surface
+//                        driven, for d_max = 30, 35, 40, 45, 50 (figure 5.6)
+//   3d-twist-timesteps   5.2.2.2: the same half turn in 9 ... 1800 steps, d_max 45 (5.7)
+//   3d-stretch-threshold 5.2.3.1: the bar stretched to 1.7x in 300 steps, d_max = 30,
+//                        35, 40 (figure 5.10)
+//   3d-control-mesh      5.2.4: the half turn with and without the control mesh (5.13)
+// Each run writes what `revmesh run` writes; then scripts/plot_experiment.py (2D) or
+// scripts/plot_experiment3d.py (3D), if /usr/bin/python3 with matplotlib is there, draws
+// the PNG figures.
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -35,13 +42,33 @@ RunOptions thesis_2d(const std::string& deform, double amount, const std::string
   return o;
 }
 
+// The thesis's 3D set-up (section 5.2): the built-in bar, surface vertices driven, the
+// symmetric Dirichlet energy against the regular tetrahedron.
+RunOptions thesis_3d(const std::string& deform, double amount, int steps, double d_max,
+                     const std::string& out) {
+  RunOptions o;
+  o.mesh = "builtin:bar";
+  o.deform = deform;
+  o.amount = amount;
+  o.steps = steps;
+  o.move = "boundary";  // "applied the twist deformation to boundary vertices"
+  o.metric = "dirichlet";
+  o.threshold = d_max;
+  o.iterations = 3;
+  o.frames = "none";
+  o.out = out;
+  o.quiet = true;
+  return o;
+}
+
 std::string scripts_dir() {
   if (const char* env = std::getenv("REVMESH_SCRIPTS")) return env;
   return std::string(REVMESH_SOURCE_DIR) + "/scripts";
 }
 
 int plot(const std::string& dir, const std::string& name) {
-  const std::string script = scripts_dir() + "/plot_experiment.py";
+  const std::string script =
+      scripts_dir() + (name.rfind("3d-", 0) == 0 ? "/plot_experiment3d.py" : "/plot_experiment.py");
   if (!std::filesystem::exists(script) || !std::filesystem::exists("/usr/bin/python3")) {
     std::cerr << "revmesh: warning: " << script
               << " or /usr/bin/python3 not found: CSVs written, no plots\n";
@@ -68,8 +95,24 @@ int cmd_experiment(const std::string& name, const std::string& out_arg) {
       o.frames = "none";
       runs.push_back(o);
     }
+  } else if (name == "3d-twist-threshold") {
+    for (int d : {30, 35, 40, 45, 50})
+      runs.push_back(thesis_3d("twist", 180, 360, d, out + "/d" + std::to_string(d)));
+  } else if (name == "3d-twist-timesteps") {
+    for (int n : {9, 18, 45, 90, 180, 360, 900, 1800})
+      runs.push_back(thesis_3d("twist", 180, n, 45, out + "/s" + std::to_string(n)));
+  } else if (name == "3d-stretch-threshold") {
+    for (int d : {30, 35, 40})
+      runs.push_back(thesis_3d("stretch", 1.7, 300, d, out + "/d" + std::to_string(d)));
+  } else if (name == "3d-control-mesh") {
+    runs.push_back(thesis_3d("twist", 180, 360, 45, out + "/control"));
+    RunOptions free = thesis_3d("twist", 180, 360, 45, out + "/no-control");
+    free.no_control_mesh = true;
+    runs.push_back(free);
   } else {
-    print_error("unknown experiment '" + name + "' (2d-stretch, 2d-compress, 2d-threshold)");
+    print_error("unknown experiment '" + name +
+                "' (2d-stretch, 2d-compress, 2d-threshold, 3d-twist-threshold, "
+                "3d-twist-timesteps, 3d-stretch-threshold, 3d-control-mesh)");
     return kExitUsage;
   }
   for (const auto& o : runs) {

@@ -347,7 +347,7 @@ RunOutcome run_driver(const RunOptions& in) {
                : o.deform == "bend"     ? 90.0
                                         : 1.0;
   }
-  if (o.move.empty()) o.move = D == 2 ? "boundary" : "all";
+  if (o.move.empty()) o.move = "boundary";  // the thesis drives the boundary in 2D and 3D
   return D == 2 ? run_dim<2>(o, std::move(raw)) : run_dim<3>(o, std::move(raw));
 }
 

@@ -13,7 +13,7 @@ struct RunOptions {
   std::string deform;  // empty: twist in 3D, stretch in 2D
   std::optional<double> amount;
   int steps = 100;
-  std::string move;    // all | boundary (default: boundary in 2D, all in 3D)
+  std::string move;    // all | boundary (default: boundary)
   std::string metric;  // quality | dirichlet (default: quality in 2D, dirichlet in 3D)
   std::string dirichlet_reference = "regular";
   std::string tet_harmonic = "inverse-square";

@@ -43,6 +43,10 @@ add_test(NAME interop_run_gmsh_rect
   COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/run_gmsh_rect.sh $<TARGET_FILE:revmesh>
     ${CMAKE_CURRENT_BINARY_DIR}/run_gmsh_rect)
 set_tests_properties(interop_run_gmsh_rect PROPERTIES LABELS interop TIMEOUT 600)
+add_test(NAME interop_run_gmsh_box
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/run_gmsh_box.sh $<TARGET_FILE:revmesh>
+    ${CMAKE_CURRENT_BINARY_DIR}/run_gmsh_box)
+set_tests_properties(interop_run_gmsh_box PROPERTIES LABELS interop TIMEOUT 600)
 
 # Differential use on real third-party output: gmsh / TetGen (/ Netgen) meshes, improved
 # and refined across tools, judged by revmesh check and the independent checker.
