@@ -125,6 +125,7 @@ class Mesh {
  private:
   void link(EId e);    // sets adjacency of e and its neighbours, adds e to incidence
   void unlink(EId e);  // the reverse
+  VId fewest_incident(const Facet<D>& f) const;
 
   std::vector<Point<D>> world_, material_;
   std::vector<std::uint8_t> vertex_alive_;

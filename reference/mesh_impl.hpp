@@ -128,6 +128,15 @@ EId Mesh<D>::find_element(const Simplex<D>& s) const {
 
 // ---- linking ------------------------------------------------------------------------
 
+// The vertex of f in the fewest elements: the elements on f are among its.
+template <int D>
+VId Mesh<D>::fewest_incident(const Facet<D>& f) const {
+  VId best = f[0];
+  for (int k = 1; k < D; ++k)
+    if (incident_[f[k]].size() < incident_[best].size()) best = f[k];
+  return best;
+}
+
 template <int D>
 void Mesh<D>::link(EId e) {
   const auto& s = elements_[e];
@@ -143,7 +152,7 @@ void Mesh<D>::link(EId e) {
     const Facet<D> f = facet(e, i);
     EId others[3];
     int found = 0;
-    for (EId g : incident_[f[0]]) {
+    for (EId g : incident_[fewest_incident(f)]) {
       if (g == e || has_repeated_vertex<D>(elements_[g]) ||
           !detail::contains_all<D>(elements_[g], f.data(), D))
         continue;
@@ -177,7 +186,7 @@ void Mesh<D>::unlink(EId e) {
     // happens in broken inputs with three elements on one facet).
     EId others[3];
     int found = 0;
-    for (EId g : incident_[f[0]]) {
+    for (EId g : incident_[fewest_incident(f)]) {
       if (has_repeated_vertex<D>(elements_[g]) ||
           !detail::contains_all<D>(elements_[g], f.data(), D))
         continue;

@@ -102,7 +102,38 @@ EdgeRing edge_ring(const Mesh<3>& m, VId a, VId b) {
   return out;
 }
 
+// What attempt() would judge of a candidate tet t before it exists: ok, or the first
+// reason it would refuse it for (material before world, as attempt() does), and its
+// world goodness.
+Reason candidate(const Mesh<3>& m, const Measure<3>& measure, bool control_mesh,
+                 const std::array<VId, 4>& t, double& goodness) {
+  const double* w[4];
+  const double* mat[4];
+  for (int i = 0; i < 4; ++i) {
+    w[i] = m.world(t[i]).data();
+    mat[i] = m.material(t[i]).data();
+  }
+  goodness = -std::numeric_limits<double>::infinity();
+  if (control_mesh && pred::orient3d(mat[0], mat[1], mat[2], mat[3]) <= 0)
+    return Reason::inverted_material;
+  if (pred::orient3d(w[0], w[1], w[2], w[3]) <= 0) return Reason::inverted_world;
+  goodness = measure.goodness_of(measure.value_of(w, mat));
+  return Reason::ok;
+}
+
+// The worst world goodness of existing elements.
+double worst_of(const Mesh<3>& m, const Measure<3>& measure, const std::vector<EId>& es) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (EId e : es) worst = std::min(worst, measure.goodness(m, e));
+  return worst;
+}
+
 }  // namespace
+
+// Both flips below first evaluate the new tets without building them: a flip that
+// attempt() would refuse (a new tet not positive, or no strict improvement of the worst
+// tet: the region is exactly the removed tets) is refused for the same reason without
+// touching the mesh. Most candidate flips are refused, so this is where the time goes.
 
 // ---- 2-3 flip -----------------------------------------------------------------------
 
@@ -137,11 +168,19 @@ Reason Remesher<3>::flip23(VId a, VId b, VId c) {
     for (VId v : m_.element(t2))
       if (v != a && v != b && v != c) e = v;
     const Facet<3> f = m_.facet(t1, m_.local_index(t1, d));
+    const std::array<std::array<VId, 4>, 3> made = {
+        {{e, f[1], f[2], d}, {f[0], e, f[2], d}, {f[0], f[1], e, d}}};
+    double worst_new = std::numeric_limits<double>::infinity();
+    for (const auto& t : made) {
+      double g;
+      const Reason why_not = candidate(m_, measure_, cfg_.control_mesh, t, g);
+      if (why_not != Reason::ok) return why_not;
+      worst_new = std::min(worst_new, g);
+    }
+    if (!(worst_new > worst_of(m_, measure_, two))) return Reason::no_improvement;
     m_.remove_element(t1);
     m_.remove_element(t2);
-    m_.add_element({e, f[1], f[2], d});
-    m_.add_element({f[0], e, f[2], d});
-    m_.add_element({f[0], f[1], e, d});
+    for (const auto& t : made) m_.add_element(t);
     return Reason::ok;
   });
 }
@@ -170,15 +209,9 @@ Reason Remesher<3>::remove_edge(VId a, VId b) {
   // b) and (r_i, r_j, r_k, a); -inf if either is not positive where it must be.
   const double kNo = -std::numeric_limits<double>::infinity();
   auto tet_goodness = [&](const std::array<VId, 4>& t) {
-    const double* w[4];
-    const double* mat[4];
-    for (int i = 0; i < 4; ++i) {
-      w[i] = m_.world(t[i]).data();
-      mat[i] = m_.material(t[i]).data();
-    }
-    if (pred::orient3d(w[0], w[1], w[2], w[3]) <= 0) return kNo;
-    if (cfg_.control_mesh && pred::orient3d(mat[0], mat[1], mat[2], mat[3]) <= 0) return kNo;
-    return measure_.goodness_of(measure_.value_of(w, mat));
+    double g;
+    candidate(m_, measure_, cfg_.control_mesh, t, g);
+    return g;  // -inf if the tet would not be positive
   };
   auto triangle = [&](int i, int k, int j) {
     return std::min(tet_goodness({r[i], r[k], r[j], b}), tet_goodness({r[i], r[j], r[k], a}));
@@ -202,6 +235,10 @@ Reason Remesher<3>::remove_edge(VId a, VId b) {
   if (split[0][n - 1] < 0) {
     note(op, Reason::not_convex);
     return Reason::not_convex;
+  }
+  if (!(best[0][n - 1] > worst_of(m_, measure_, er.tets))) {
+    note(op, Reason::no_improvement);
+    return Reason::no_improvement;
   }
   std::vector<std::array<int, 3>> tris;
   std::vector<std::pair<int, int>> todo = {{0, n - 1}};

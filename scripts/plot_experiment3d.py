@@ -1,34 +1,29 @@
 #!/usr/bin/python3
 """Figures for the 3D experiments of the thesis, section 5.2.
 
-Usage: plot_experiment3d.py DIR NAME
-       NAME: 3d-twist-threshold | 3d-stretch-threshold | 3d-twist-timesteps
-             | 3d-control-mesh
+Usage: plot_experiment3d.py DIR NAME   NAME: 3d-twist-threshold |
+       3d-stretch-threshold | 3d-twist-timesteps | 3d-control-mesh
 
-Every run remeshes the built-in bar with the symmetric Dirichlet energy
-(larger = worse) and a threshold d_max; each subdirectory of DIR holds the
-stats.csv and summary.json of one `revmesh run`.
+Each subdirectory of DIR holds the stats.csv and summary.json of one `revmesh
+run` of the built-in bar, remeshed with the symmetric Dirichlet energy (larger
+= worse) against a threshold d_max.  Exit status 0, or 2 on bad input.
 
-3d-twist-threshold (figure 5.6), 3d-stretch-threshold (figure 5.10)
-    DIR/d30, DIR/d35, ...: one run per d_max.  Writes DIR/threshold.png: the
-    worst energy per step, both measures of a step (after deformation, after
-    remeshing) in order, so the line shows the peaks and the dips; each d_max
-    dashed in its run's colour.  Prints per run the category of 5.2.2.1:
-        successful            no step ends (after remeshing) above d_max
-        partially successful  some do, but the last step ends at or below it
-        unsuccessful          the last step ends above d_max
+3d-twist-threshold (fig. 5.6), 3d-stretch-threshold (fig. 5.10)
+    DIR/d30, DIR/d35, ...: one run per d_max.  DIR/threshold.png shows the
+    worst energy per step, after deformation and then after remeshing at
+    x = step (peaks and dips), each d_max dashed in its run's colour.  The
+    table gives each run's category (section 5.2.2.1): successful if no step
+    ends above d_max after remeshing, partially successful if some do but the
+    last does not, unsuccessful if the last step ends above d_max.
 
-3d-twist-timesteps (figure 5.7)
-    DIR/s9, DIR/s18, ...: the same half turn in N steps.  Writes
-    DIR/timesteps.png: wall-clock seconds (left axis) and the final worst and
-    mean energy (right axis) against N, and prints a table.
+3d-twist-timesteps (fig. 5.7)
+    DIR/s9, DIR/s18, ...: the same half turn in N steps.  DIR/timesteps.png:
+    wall-clock seconds (left axis), final worst and mean energy (right) over N.
 
-3d-control-mesh (figure 5.13)
-    DIR/control and DIR/no-control.  Writes DIR/control_mesh.png: the worst
-    energy per step with and without the control mesh, for the whole run and
-    close up from the first applied operation, and prints a table.
-
-Exit status 0, or 2 with a one-line error on bad input.
+3d-control-mesh (fig. 5.13)
+    DIR/control, DIR/no-control.  DIR/control_mesh.png: the worst energy per
+    step with and without the control mesh, the whole run and a close up from
+    the first applied operation.
 """
 
 import math
@@ -44,7 +39,8 @@ from plot_stats import InputError  # noqa: E402
 
 import matplotlib  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa
+from matplotlib.ticker import (FuncFormatter, LogLocator,  # noqa: E402
+                               MaxNLocator, NullFormatter)
 
 matplotlib.rcParams["svg.hashsalt"] = "revmesh"
 
@@ -81,37 +77,42 @@ def load_run(sub):
     final = rem[-1]["worst"]
     category = ("successful" if above == 0 else
                 "partially successful" if final <= d_max else "unsuccessful")
-    return dict(dir=sub, stats=stats, summary=summary, d_max=d_max,
-                above=above, steps=len(rem), final=final,
+    amount = deformation(summary).get("amount")
+    return dict(name=os.path.basename(sub), stats=stats, summary=summary,
+                d_max=d_max, above=above, steps=len(rem), final=final,
                 final_mean=rem[-1]["mean"], category=category,
                 max_rem=max(r["worst"] for r in rem),
+                per_step=(amount / len(rem) if isinstance(amount, (int, float))
+                          else math.nan),
                 ops=int(number(summary, ["totals", "ops_applied"], sub)),
                 rejected=int(number(summary, ["totals", "ops_rejected"], sub)),
                 seconds=number(summary, ["wall_seconds"], sub),
                 control=summary.get("control_mesh") is not False)
 
 
+def deformation(summary):
+    d = summary.get("deformation")
+    return d if isinstance(d, dict) else {}
+
+
 def numbered_runs(directory, prefix):
-    """Runs in DIR/<prefix><number>, sorted by the number."""
+    """The runs in DIR/<prefix><number>, sorted by the number."""
     found = [(int(m.group(1)), e) for e in os.listdir(directory)
              if (m := re.fullmatch(prefix + r"(\d+)", e))
              and os.path.isdir(os.path.join(directory, e))]
     if not found:
-        raise InputError(f"{directory}: no subdirectories {prefix}<number> "
-                         "found")
+        raise InputError(f"{directory}: no subdirectories {prefix}<number>")
     return [load_run(os.path.join(directory, e)) for _, e in sorted(found)]
 
 
 def set_up(summary, steps=None):
     """'Twist 180° in 360 steps, surface driven' from summary.json."""
-    d = summary.get("deformation")
-    d = d if isinstance(d, dict) else {}
+    d = deformation(summary)
     kind, amount = str(d.get("kind", "deformation")), d.get("amount")
     if isinstance(amount, (int, float)):
         kind += f" {amount:g}°" if kind in ("twist", "bend") else f" ×{amount:g}"
-    steps = steps or d.get("steps", "?")
     driven = {"boundary": "surface driven", "all": "all vertices driven"}
-    text = f"{kind.capitalize()} in {steps} steps"
+    text = f"{kind.capitalize()} in {steps or d.get('steps', '?')} steps"
     return text + (f", {driven[d['move']]}" if d.get("move") in driven else "")
 
 
@@ -121,15 +122,17 @@ def set_up(summary, steps=None):
 
 def sawtooth(stats):
     """Both measures of every step at x = step, deformed before remeshed."""
-    rows = sorted(stats["rows"], key=lambda r: (r["step"],
-                                                ps.PHASES.index(r["phase"])))
+    rows = sorted(stats["rows"],
+                  key=lambda r: (r["step"], ps.PHASES.index(r["phase"])))
     return [r["step"] for r in rows], [r["worst"] for r in rows]
 
 
 def draw_worst(ax, runs, colors, labels, shared_d_max=None):
-    """Worst energy per step for each run; inf is clipped to a marked top."""
+    """Worst energy per step of each run; inf is clipped to a marked top.
+    Each run's d_max is dashed in its colour, or shared_d_max in black."""
     pool = [v for r in runs for v in sawtooth(r["stats"])[1]]
     pool += [r["d_max"] for r in runs]
+    inf_label = "∞ (inverted element), clipped"
     for run, color, label in zip(runs, colors, labels):
         x, y = sawtooth(run["stats"])
         y, top, mask = ps.clip_infinite(y, True, pool)
@@ -137,25 +140,24 @@ def draw_worst(ax, runs, colors, labels, shared_d_max=None):
         if any(mask):
             ax.plot([a for a, m in zip(x, mask) if m], [top] * sum(mask),
                     "^", ms=5, color=color, mec="red", zorder=4,
-                    label=f"∞ (inverted), drawn at {top:.3g}")
+                    label=inf_label)
+            inf_label = "_nolegend_"  # one legend entry is enough
         if shared_d_max is None:
             ax.axhline(run["d_max"], color=color, ls="--", lw=0.9, zorder=2)
     if shared_d_max is not None:
         ax.axhline(shared_d_max, color="black", ls="--", lw=1.0, zorder=2,
                    label=f"$d_{{max}}$ = {shared_d_max:g}")
     finite = [v for v in pool if math.isfinite(v) and v > 0]
-    if finite and max(finite) / min(finite) > 12:  # more than a decade
+    decades = math.log10(max(finite) / min(finite)) if finite else 0
+    if decades > 1.1:
         ax.set_yscale("log")
+    if 1.1 < decades < 3:  # label 2, 5, 10, 20, 50 rather than only 10^n
         ax.yaxis.set_major_locator(LogLocator(subs=(1, 2, 5)))
         ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
         ax.yaxis.set_minor_formatter(NullFormatter())
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("step (after deformation, then after remeshing)")
     ax.set_ylabel("worst Dirichlet energy")
-
-
-def run_colors(n):
-    cmap = matplotlib.colormaps["plasma"]
-    return [cmap(0.8 * i / max(n - 1, 1)) for i in range(n)]
 
 
 def print_table(title, head, rows):
@@ -163,17 +165,15 @@ def print_table(title, head, rows):
     width = [max(len(h), *(len(r[i]) for r in cells))
              for i, h in enumerate(head)]
     line = "  ".join(h.rjust(w) for h, w in zip(head, width))
-    print(title)
-    print(line)
-    print("-" * len(line))
+    print(f"{title}\n{line}\n{'-' * len(line)}")
     for r in cells:
         print("  ".join(c.rjust(w) for c, w in zip(r, width)))
 
 
 def save(fig, directory, name):
-    path = os.path.join(directory, name)
-    ps.save_png(fig, path)
-    print(f"wrote {path}")
+    fig.tight_layout()
+    ps.save_png(fig, os.path.join(directory, name))
+    print(f"wrote {os.path.join(directory, name)}")
 
 
 # --------------------------------------------------------------------------
@@ -183,14 +183,14 @@ def save(fig, directory, name):
 def experiment_threshold(directory, name):
     runs = numbered_runs(directory, "d")
     desc = set_up(runs[0]["summary"])
+    cmap = matplotlib.colormaps["plasma"]
+    colors = [cmap(0.8 * i / max(len(runs) - 1, 1)) for i in range(len(runs))]
     fig, ax = plt.subplots(figsize=(9, 5.5))
-    draw_worst(ax, runs, run_colors(len(runs)),
-               [f"$d_{{max}}$ = {r['d_max']:g} ({r['category']})"
-                for r in runs])
+    draw_worst(ax, runs, colors, [f"$d_{{max}}$ = {r['d_max']:g} "
+                                  f"({r['category']})" for r in runs])
     ax.set_title(f"{desc} — worst Dirichlet energy\n"
                  "for different thresholds $d_{max}$ (dashed)")
     ax.legend(loc="lower right", framealpha=0.9)
-    fig.tight_layout()
     print_table(f"experiment: {name} ({desc})",
                 ["d_max", "category", "steps above d_max", "max remeshed",
                  "final worst", "ops applied", "wall s"],
@@ -205,74 +205,63 @@ def experiment_timesteps(directory, name):
     runs = numbered_runs(directory, "s")
     steps = [r["steps"] for r in runs]
     desc = set_up(runs[0]["summary"], f"{min(steps)} … {max(steps)}")
+    d_max = runs[0]["d_max"]
     fig, ax = plt.subplots(figsize=(8, 5))
     ax.plot(steps, [r["seconds"] for r in runs], "o-", color=COLOR_TIME,
             label="wall-clock time")
-    ax.set_xscale("log")
-    ax.set_xticks(steps, [str(s) for s in steps])
+    ax.set(xscale="log", xlabel="number of steps", ylim=(0, None))
+    ax.set_xticks(steps, [str(s) for s in steps], minor=False)
     ax.minorticks_off()
-    ax.set_xlabel("number of steps")
     ax.set_ylabel("wall-clock seconds", color=COLOR_TIME)
-    ax.set_ylim(bottom=0)
     right = ax.twinx()
     right.grid(False)
     right.plot(steps, [r["final"] for r in runs], "s-", color=COLOR_WORST,
                label="final worst energy")
     right.plot(steps, [r["final_mean"] for r in runs], "^-", color=COLOR_MEAN,
                label="final mean energy")
-    d_max = runs[0]["d_max"]
     right.axhline(d_max, color=COLOR_WORST, ls="--", lw=1.0,
                   label=f"$d_{{max}}$ = {d_max:g}")
-    right.set_ylim(0, 1.15 * max([d_max] + [r["final"] for r in runs]))
-    right.set_ylabel("final Dirichlet energy")
+    right.set(ylim=(0, 1.15 * max([d_max] + [r["final"] for r in runs])),
+              ylabel="final Dirichlet energy")
     handles = [h for a in (ax, right) for h in a.get_legend_handles_labels()[0]]
-    ax.legend(handles, [h.get_label() for h in handles], loc="center",
-              framealpha=0.9)
+    ax.legend(handles=handles, loc="center", framealpha=0.9)
     ax.set_title(f"{desc} — time and final energy")
-    fig.tight_layout()
     print_table(f"experiment: {name} ({desc})",
                 ["steps", "deg/step", "wall s", "final worst", "final mean",
                  "ops applied", "max remeshed", "category"],
-                [[r["steps"], f"{per_step(r):.3g}", f"{r['seconds']:.2f}",
+                [[r["steps"], f"{r['per_step']:.3g}", f"{r['seconds']:.2f}",
                   f"{r['final']:.3f}", f"{r['final_mean']:.3f}", r["ops"],
                   f"{r['max_rem']:.3f}", r["category"]] for r in runs])
     save(fig, directory, "timesteps.png")
 
 
-def per_step(run):
-    d = run["summary"].get("deformation")
-    amount = d.get("amount") if isinstance(d, dict) else None
-    return amount / run["steps"] if isinstance(amount, (int, float)) \
-        else float("nan")
-
-
 def experiment_control_mesh(directory, name):
     runs = [load_run(os.path.join(directory, sub))
             for sub in ("control", "no-control")]
-    labels = ["with control mesh", "without control mesh"]
-    colors = [ps.COLOR_DEFORMED, ps.COLOR_REMESHED]
+    d_max = runs[0]["d_max"]
     desc = set_up(runs[0]["summary"])
     first = min((row["step"] for r in runs for row in r["stats"]["remeshed"]
                  if row["ops_applied"] > 0), default=1)
+    last = first + CLOSE_UP_STEPS
     fig, (top, close) = plt.subplots(2, 1, figsize=(8, 8))
     for ax in (top, close):
-        draw_worst(ax, runs, colors, labels, shared_d_max=runs[0]["d_max"])
+        draw_worst(ax, runs, [ps.COLOR_DEFORMED, ps.COLOR_REMESHED],
+                   ["with control mesh", "without control mesh"], d_max)
     top.legend(loc="lower right", framealpha=0.9)
-    close.set_xlim(first - 1, first + CLOSE_UP_STEPS)
+    close.set_xlim(first - 1, last)
     y = [v for r in runs for s, v in zip(*sawtooth(r["stats"]))
-         if first - 1 <= s <= first + CLOSE_UP_STEPS and math.isfinite(v)]
-    y.append(runs[0]["d_max"])
+         if first - 1 <= s <= last and math.isfinite(v)] + [d_max]
     close.set_ylim(min(y) / 1.1, max(y) * 1.1)
-    top.set_title(f"{desc} — worst Dirichlet energy\n(a) the whole run")
+    top.set_title(f"{desc}, $d_{{max}}$ = {d_max:g} — worst Dirichlet energy"
+                  "\n(a) the whole run")
     close.set_title(f"(b) close up: {CLOSE_UP_STEPS} steps from step "
                     f"{first}, the first with an applied operation")
-    fig.tight_layout()
-    print_table(f"experiment: {name} ({desc}, d_max = {runs[0]['d_max']:g})",
+    print_table(f"experiment: {name} ({desc}, d_max = {d_max:g})",
                 ["run", "control mesh", "ops applied", "ops rejected",
                  "max remeshed", "final worst", "wall s"],
-                [[os.path.basename(r["dir"]), "yes" if r["control"] else "no",
-                  r["ops"], r["rejected"], f"{r['max_rem']:.3f}",
-                  f"{r['final']:.3f}", f"{r['seconds']:.2f}"] for r in runs])
+                [[r["name"], "yes" if r["control"] else "no", r["ops"],
+                  r["rejected"], f"{r['max_rem']:.3f}", f"{r['final']:.3f}",
+                  f"{r['seconds']:.2f}"] for r in runs])
     save(fig, directory, "control_mesh.png")
 
 
