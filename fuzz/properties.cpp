@@ -192,51 +192,60 @@ RC_GTEST_PROP(Runs, FullUndoRestoresTheInput, ()) {
     full_undo_restores_the_input<2>();
 }
 
-// The remesher never makes the worst world goodness of the touched region worse, and
-// never creates an element that is not positive in material space: re-derived here from
-// each operation's footprint, independently of the acceptance code.
-RC_GTEST_PROP(Operations, ImproveTheirRegionAndKeepMaterialPositive, ()) {
-  Mesh<2> m = random_mesh<2>(4);
+template <int D>
+void improve_their_region() {
+  Mesh<D> m = random_mesh<D>(D == 2 ? 4 : 3);
   random_world_motion(m, *rc::gen::element(0.2, 0.5));
   m.clear_journal();
-  const Measure<2> q;
+  const Measure<D> q = random_measure<D>();
   RemeshConfig cfg;
   cfg.verify = VerifyMode::off;
-  cfg.threshold = *rc::gen::element(0.5, 0.8);
+  cfg.threshold = q.is_energy() ? *rc::gen::element(8.0, 20.0) : *rc::gen::element(0.5, 0.8);
   int checked = 0;
-  // In 2D every kept top-level operation is one traced piece: describe() sees each.
-  Remesher<2>::Observer each_operation;
-  each_operation.describe = [&](const char*, std::size_t begin) {
-    const Footprint<2> fp = footprint_since(m, begin);
+  // Each kept top-level operation reaches commit() as its pieces; the first piece's
+  // journal mark (passed through its text) is where the operation began.
+  typename Remesher<D>::Observer each_operation;
+  each_operation.describe = [](const char*, std::size_t begin) { return std::to_string(begin); };
+  each_operation.commit = [&](const std::vector<std::string>& pieces) {
+    const Footprint<D> fp = footprint_since(m, std::stoul(pieces.front()));
     double before = std::numeric_limits<double>::infinity(), after = before;
-    auto value = [&](const Simplex<2>& s, bool old) {
-      const double* w[3];
-      const double* mat[3];
-      for (int i = 0; i < 3; ++i) {
+    auto value = [&](const Simplex<D>& s, bool old) {
+      const double* w[D + 1];
+      const double* mat[D + 1];
+      for (int i = 0; i <= D; ++i) {
         w[i] = (old ? fp.position_before(m, Space::world, s[i]) : m.world(s[i])).data();
         mat[i] = (old ? fp.position_before(m, Space::material, s[i]) : m.material(s[i])).data();
       }
       return q.goodness_of(q.value_of(w, mat));
     };
-    std::vector<Simplex<2>> region_after = fp.added;
+    std::vector<Simplex<D>> region_after = fp.added;
     for (VId v : fp.moved)
       for (EId e : m.incident(v)) region_after.push_back(m.element(e));
     for (const auto& s : fp.removed) before = std::min(before, value(s, true));
     for (const auto& s : region_after) {
-      const double* mat[3] = {m.material(s[0]).data(), m.material(s[1]).data(),
-                              m.material(s[2]).data()};
-      RC_ASSERT(pred::orient2d(mat[0], mat[1], mat[2]) > 0);
+      const double* mat[D + 1];
+      for (int i = 0; i <= D; ++i) mat[i] = m.material(s[i]).data();
+      RC_ASSERT(pred::orient<D>(mat) > 0);
       after = std::min(after, value(s, false));
       if (std::find(fp.added.begin(), fp.added.end(), s) == fp.added.end())
         before = std::min(before, value(s, true));
     }
     RC_ASSERT(after > before);
     ++checked;
-    return std::string();
   };
-  Remesher<2> r(m, q, cfg, each_operation);
+  Remesher<D> r(m, q, cfg, each_operation);
   r.remesh_step();
-  RC_TAG(checked > 0 ? "operations kept" : "nothing kept");
+  RC_TAG(D, checked > 0 ? "operations kept" : "nothing kept");
+}
+
+// The remesher never makes the worst world goodness of the touched region worse, and
+// never creates an element that is not positive in material space: re-derived here from
+// each operation's footprint, independently of the acceptance code.
+RC_GTEST_PROP(Operations, ImproveTheirRegionAndKeepMaterialPositive, ()) {
+  if (*rc::gen::arbitrary<bool>())
+    improve_their_region<3>();
+  else
+    improve_their_region<2>();
 }
 
 // The checker against mutated meshes: each mutation is reported as the right violation.

@@ -1,8 +1,8 @@
 // The remesher: local operations, the accept-or-roll-back rule, and the passes of the
 // thesis's Algorithms 1-9.
 //
-// Every operation is one small unit in its own file (op_*.cpp): a const query
-// can_<op>() that says why not (a typed Reason), and the operation itself, which mutates
+// Every operation is one small unit in its own file (op_*.cpp; 3D: op3_*.cpp): a const
+// query can_<op>() that says why not (a typed Reason), and the operation itself, which mutates
 // the mesh only through the journaled primitives inside attempt(). attempt() then judges
 // the change from its footprint alone:
 //   - every new or changed element is positive in material space (the control mesh),

@@ -94,5 +94,17 @@ mutate reference/passes.cpp \
   "    if (!m_.vertex_alive(v)) continue;"
 try "boundary vertices allowed to move in smoothing"
 
+mutate reference/op3_contract.cpp \
+  "      common(lk.edges, lg.edges) != ring_edges.size() || common(lk.triangles, lg.triangles) != 0)
+    return Reason::link_condition;" \
+  "      common(lk.edges, lg.edges) != ring_edges.size() || common(lk.triangles, lg.triangles) != 0)
+    {}"
+try "3D contraction without the link condition"
+
+mutate reference/op3_insert.cpp \
+  "  if (!rim_is_closed_manifold(rim)) return false;" \
+  ""
+try "3D insertion into a cavity whose rim is pinched"
+
 echo "mutants: $caught caught, $missed missed"
 [ "$missed" -eq 0 ]
