@@ -193,8 +193,7 @@ RunOutcome Driver<D>::run() {
   CheckOptions copt;
   const CheckReport input_report = check_mesh(input_, copt);
   if (!input_report.ok()) {
-    print_error((o_.mesh.empty() ? std::string("built-in mesh") : o_.mesh) +
-                ": input mesh is not valid: " + input_report.summary());
+    print_error(o_.mesh + ": input mesh is not valid: " + input_report.summary());
     out.exit_code = kExitInvalid;
     return out;
   }
@@ -281,7 +280,7 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   io::write_file_atomic(o_.out + "/run.pvd", pvd.str());
 
   nlohmann::ordered_json j;
-  j["input"] = o_.mesh.empty() ? "built-in rectangle" : o_.mesh;
+  j["input"] = o_.mesh;
   j["dimension"] = D;
   j["deformation"] = {
       {"kind", o_.deform}, {"amount", *o_.amount}, {"steps", o_.steps}, {"move", o_.move}};
@@ -329,7 +328,8 @@ RunOutcome run_dim(const RunOptions& o, io::RawMesh raw) {
 RunOutcome run_driver(const RunOptions& in) {
   RunOptions o = in;
   io::RawMesh raw;
-  if (o.mesh.empty() || o.mesh == "builtin:bar") {
+  if (o.mesh.empty()) o.mesh = "builtin:bar";  // the name summary.json and errors show
+  if (o.mesh == "builtin:bar") {
     raw = generate_box(BoxOptions{});  // the thesis's bar, 1 x 1 x 3, h 0.25
   } else if (o.mesh == "builtin:rect") {
     raw = generate_rect(RectOptions{});  // the thesis's rectangle, 2 x 1, h 0.2

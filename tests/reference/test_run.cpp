@@ -117,6 +117,8 @@ TEST(RunEndToEnd3D, BarVerifyFullUndoRestores) {
     EXPECT_EQ(r.exit_code, 0) << deform;
     EXPECT_TRUE(r.restored) << deform;
     EXPECT_EQ(r.steps_with_inverted, 0) << deform;
+    EXPECT_NE(slurp(dir / "out" / "summary.json").find("\"input\": \"builtin:bar\""),
+              std::string::npos);
     int operations = 0;
     std::istringstream trace(slurp(o.trace));
     for (std::string line; std::getline(trace, line);)
