@@ -136,6 +136,60 @@ namespace {
 
 // ---- vertex stars -------------------------------------------------------------------
 //
+// In 3D the link of v must also be a surface at each of its vertices w: the tets around
+// the edge (v, w) form one fan, connected through the facets that contain the edge. Two
+// fans meeting only along the edge (a "singular" edge, as a 2-3 flip that creates an
+// edge which already exists makes) pass every other topological test; only the winding
+// of a star that is all positive would notice it. Reports the first singular edge.
+template <int D, class NeighborFn>
+bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions& opt,
+                     CheckReport& r) {
+  if constexpr (D != 3) {
+    return true;
+  } else {
+    const auto& star = m.incident(v);
+    std::vector<std::pair<VId, EId>> around;  // (w, tet containing v and w)
+    for (EId e : star)
+      for (VId w : m.element(e))
+        if (w != v) around.emplace_back(w, e);
+    std::sort(around.begin(), around.end());
+    for (std::size_t a = 0; a < around.size();) {
+      std::size_t b = a;
+      while (b < around.size() && around[b].first == around[a].first) ++b;
+      const VId w = around[a].first;
+      auto in_fan = [&](EId f) {
+        return std::binary_search(around.begin() + a, around.begin() + b, std::make_pair(w, f));
+      };
+      std::vector<EId> fan = {around[a].second};
+      for (std::size_t k = 0; k < fan.size(); ++k) {
+        const EId e = fan[k];
+        const int lv = m.local_index(e, v), lw = m.local_index(e, w);
+        for (int i = 0; i < 4; ++i) {  // the two facets opposite neither v nor w
+          if (i == lv || i == lw) continue;
+          const EId f = neighbor(e, i);
+          if (f != kNone && in_fan(f) && std::find(fan.begin(), fan.end(), f) == fan.end())
+            fan.push_back(f);
+        }
+      }
+      if (fan.size() != b - a) {
+        Violation viol;
+        viol.invariant = Invariant::I3_manifold;
+        viol.kind = "edge_not_manifold";
+        viol.vertices = {v, w};
+        for (std::size_t k = a; k < b; ++k) viol.elements.push_back(around[k].second);
+        viol.message = "the " + std::to_string(b - a) + " tetrahedra around edge (" +
+                       std::to_string(v) + ", " + std::to_string(w) +
+                       ") are not one fan: only " + std::to_string(fan.size()) +
+                       " are reachable through facets containing the edge";
+        r.add(std::move(viol), opt.max_examples);
+        return false;
+      }
+      a = b;
+    }
+    return true;
+  }
+}
+
 // The star of v: the elements containing v. It must be connected through facets that
 // contain v. If v is interior (no boundary facet contains v), its star must cover a
 // neighbourhood of v exactly once: the link of v, seen from v, must wind around it
@@ -175,6 +229,7 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
     r.add(std::move(viol), opt.max_examples);
     return;
   }
+  if (!check_edge_fans<D>(m, v, neighbor, opt, r)) return;
   if (boundary) return;
   for (Space sp : {Space::world, Space::material}) {
     if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;

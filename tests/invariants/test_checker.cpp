@@ -2,6 +2,7 @@
 // kind of violation and the offending ids.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fixtures.hpp"
@@ -68,6 +69,35 @@ TEST(Checker, TwoTetsMeetingOnlyAtAnEdge) {
   const auto r = check_mesh(m);
   EXPECT_TRUE(r.has("star_not_connected"));
   EXPECT_TRUE(r.has("boundary_not_closed")) << "edge 0-1 lies in four boundary triangles";
+}
+
+// Two rings of tets around the same edge (a, b) = (0, 1), joined at a by two more tets
+// that do not contain b: every facet lies in at most two tets and the star of a is
+// connected, yet the tets around (a, b) are two fans meeting only along the edge (the
+// shape a 2-3 flip makes when its new edge already exists). The checker must name it.
+TEST(Checker, SingularEdgeIsNamed) {
+  std::vector<Point<3>> p = {{0, 0, 0}, {0, 0, 1}};
+  for (auto [x, y] : {std::pair{1, 0}, {0, 1}, {-1, 0}, {0, -1}}) p.push_back({1.0 * x, 1.0 * y, 0.5});
+  for (auto [x, y] : {std::pair{2, 2}, {-2, 2}, {-2, -2}, {2, -2}}) p.push_back({1.0 * x, 1.0 * y, 0.5});
+  std::vector<Simplex<3>> tets;
+  for (int i = 0; i < 4; ++i) {
+    tets.push_back({0, 1, 2 + i, 2 + (i + 1) % 4});  // ring 1: x0..x3 = 2..5
+    tets.push_back({0, 1, 6 + i, 6 + (i + 1) % 4});  // ring 2: y0..y3 = 6..9
+  }
+  tets.push_back({0, 2, 3, 6});  // (a, x0, x1, y0)
+  tets.push_back({0, 2, 6, 7});  // (a, x0, y0, y1)
+  for (auto& s : tets)  // each positive in its own right
+    if (pred::orient3d(p[s[0]].data(), p[s[1]].data(), p[s[2]].data(), p[s[3]].data()) < 0)
+      std::swap(s[0], s[1]);
+  const auto m = fixtures::make<3>(p, tets);
+  const auto r = check_mesh(m);
+  ASSERT_TRUE(r.has("edge_not_manifold")) << r.summary();
+  for (const auto& v : r.violations)
+    if (v.kind == "edge_not_manifold") {
+      EXPECT_EQ(v.vertices, (std::vector<std::int64_t>{0, 1}));
+      EXPECT_EQ(v.elements.size(), 8u);
+    }
+  EXPECT_FALSE(r.has("facet_in_3_elements"));
 }
 
 TEST(Checker, TwoTrianglesMeetingAtAVertex) {
