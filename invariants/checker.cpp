@@ -178,8 +178,8 @@ bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOp
         viol.vertices = {v, w};
         for (std::size_t k = a; k < b; ++k) viol.elements.push_back(around[k].second);
         viol.message = "the " + std::to_string(b - a) + " tetrahedra around edge (" +
-                       std::to_string(v) + ", " + std::to_string(w) +
-                       ") are not one fan: only " + std::to_string(fan.size()) +
+                       std::to_string(v) + ", " + std::to_string(w) + ") are not one fan: only " +
+                       std::to_string(fan.size()) +
                        " are reachable through facets containing the edge";
         r.add(std::move(viol), opt.max_examples);
         return false;

@@ -77,8 +77,10 @@ TEST(Checker, TwoTetsMeetingOnlyAtAnEdge) {
 // shape a 2-3 flip makes when its new edge already exists). The checker must name it.
 TEST(Checker, SingularEdgeIsNamed) {
   std::vector<Point<3>> p = {{0, 0, 0}, {0, 0, 1}};
-  for (auto [x, y] : {std::pair{1, 0}, {0, 1}, {-1, 0}, {0, -1}}) p.push_back({1.0 * x, 1.0 * y, 0.5});
-  for (auto [x, y] : {std::pair{2, 2}, {-2, 2}, {-2, -2}, {2, -2}}) p.push_back({1.0 * x, 1.0 * y, 0.5});
+  for (auto [x, y] : {std::pair{1, 0}, {0, 1}, {-1, 0}, {0, -1}})
+    p.push_back({1.0 * x, 1.0 * y, 0.5});
+  for (auto [x, y] : {std::pair{2, 2}, {-2, 2}, {-2, -2}, {2, -2}})
+    p.push_back({1.0 * x, 1.0 * y, 0.5});
   std::vector<Simplex<3>> tets;
   for (int i = 0; i < 4; ++i) {
     tets.push_back({0, 1, 2 + i, 2 + (i + 1) % 4});  // ring 1: x0..x3 = 2..5
@@ -86,7 +88,7 @@ TEST(Checker, SingularEdgeIsNamed) {
   }
   tets.push_back({0, 2, 3, 6});  // (a, x0, x1, y0)
   tets.push_back({0, 2, 6, 7});  // (a, x0, y0, y1)
-  for (auto& s : tets)  // each positive in its own right
+  for (auto& s : tets)           // each positive in its own right
     if (pred::orient3d(p[s[0]].data(), p[s[1]].data(), p[s[2]].data(), p[s[3]].data()) < 0)
       std::swap(s[0], s[1]);
   const auto m = fixtures::make<3>(p, tets);
