@@ -27,10 +27,13 @@ namespace {
 // The checker's verdict on the mesh with world validity ignored (the deformation may
 // have inverted elements; operations must only not make things worse).
 template <int D>
-bool material_and_manifold_ok(const Mesh<D>& m, std::string& why) {
+bool material_and_manifold_ok(const Mesh<D>& m, std::string& why, bool material = true) {
   const CheckReport r = check_mesh(m);
   for (const auto& v : r.violations) {
     if (v.invariant == Invariant::I2_world || v.kind == "star_not_injective_world") continue;
+    if (!material &&
+        (v.invariant == Invariant::I1_material || v.kind == "star_not_injective_material"))
+      continue;
     why = v.message;
     return false;
   }
@@ -119,6 +122,9 @@ void keep_invariants_and_undo() {
   const int inverted_before = count_world_nonpositive(m);
   RemeshConfig cfg;
   cfg.verify = VerifyMode::full;
+  // Without the control mesh only world space guards an operation, so the topological
+  // preconditions (link conditions) are all that keeps a folded world mesh manifold.
+  cfg.control_mesh = *rc::gen::arbitrary<bool>();
   const Measure<D> q = random_measure<D>();
   cfg.threshold = random_threshold(q);
   Remesher<D> r(m, q, cfg);
@@ -132,7 +138,7 @@ void keep_invariants_and_undo() {
   }
   RC_TAG(D, kind_name(D, kind), reason_name(why));
   std::string problem;
-  if (!material_and_manifold_ok(m, problem)) {
+  if (!material_and_manifold_ok(m, problem, cfg.control_mesh)) {
     RC_LOG() << medit_text(snapshot);
     RC_FAIL(std::string(kind_name(D, kind)) + " left: " + problem);
   }

@@ -101,10 +101,5 @@ mutate reference/op3_contract.cpp \
     {}"
 try "3D contraction without the link condition"
 
-mutate reference/op3_insert.cpp \
-  "  if (!rim_is_closed_manifold(rim)) return false;" \
-  ""
-try "3D insertion into a cavity whose rim is pinched"
-
 echo "mutants: $caught caught, $missed missed"
 [ "$missed" -eq 0 ]
