@@ -140,7 +140,10 @@ namespace {
 // the edge (v, w) form one fan, connected through the facets that contain the edge. Two
 // fans meeting only along the edge (a "singular" edge, as a 2-3 flip that creates an
 // edge which already exists makes) pass every other topological test; only the winding
-// of a star that is all positive would notice it. Reports the first singular edge.
+// of a star that is all positive would notice it. Reports the first singular edge. The
+// edges are checked from their smaller end: a caller checks the stars of both ends of
+// every edge whose fan can have changed (check_mesh: all; check_local / _operation:
+// the vertices of the changed elements).
 template <int D, class NeighborFn>
 bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions& opt,
                      CheckReport& r) {
@@ -151,7 +154,7 @@ bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOp
     std::vector<std::pair<VId, EId>> around;  // (w, tet containing v and w)
     for (EId e : star)
       for (VId w : m.element(e))
-        if (w != v) around.emplace_back(w, e);
+        if (w > v) around.emplace_back(w, e);  // each edge once, from its smaller end
     std::sort(around.begin(), around.end());
     for (std::size_t a = 0; a < around.size();) {
       std::size_t b = a;
