@@ -139,11 +139,10 @@ namespace {
 // In 3D the link of v must also be a surface at each of its vertices w: the tets around
 // the edge (v, w) form one fan, connected through the facets that contain the edge. Two
 // fans meeting only along the edge (a "singular" edge, as a 2-3 flip that creates an
-// edge which already exists makes) pass every other topological test; only the winding
-// of a star that is all positive would notice it. Reports the first singular edge. The
-// edges are checked from their smaller end: a caller checks the stars of both ends of
-// every edge whose fan can have changed (check_mesh: all; check_local / _operation:
-// the vertices of the changed elements).
+// edge which already exists makes) can pass every other topological test; otherwise
+// only the winding of an all-positive interior star notices it. Reports the first
+// singular edge. Each edge is checked from its smaller end, so callers check the stars
+// of all vertices of every element that changed (check_mesh: every vertex).
 template <int D, class NeighborFn>
 bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions& opt,
                      CheckReport& r) {
