@@ -52,7 +52,9 @@ int count_world_nonpositive(const Mesh<D>& m) {
 // edge removal (3D), 1 contraction, 2 insertion, 3 smoothing, 4 2-3 flip (3D).
 template <int D>
 Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind) {
-  kind = *rc::gen::inRange(0, D == 2 ? 4 : 5);
+  // gen::inRange scales its range with RapidCheck's size, which would make the later
+  // kinds (the 2-3 flip) rare; at the nominal size every kind is equally likely.
+  kind = *rc::gen::resize(rc::kNominalSize, rc::gen::inRange(0, D == 2 ? 4 : 5));
   std::vector<EId> alive;
   for (EId e = 0; e < m.element_slots(); ++e)
     if (m.element_alive(e)) alive.push_back(e);

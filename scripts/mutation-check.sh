@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Mutation check of the test suite: applies one deliberate bug at a time to a copy of the
-# committed source tree (git archive HEAD), rebuilds, runs the property tests (fuzz_properties, default seed and case
-# count), and reports whether they caught the bug. A mutant that survives is a hole in
+# committed source tree (git archive HEAD), rebuilds, runs the property tests
+# (fuzz_properties, seed 20261213, 300 cases each; one rare mutant gets 50,000 cases of
+# one property), and reports whether they caught the bug. A mutant that survives is a hole in
 # the properties. Usage: scripts/mutation-check.sh [WORKDIR]   (default build-mutation/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,17 +28,17 @@ open(path, "w").write(text.replace(old, new))
 EOF
 }
 
-run_props() {
+run_props() {  # run_props [FILTER [CASES]]: default all properties, 300 cases each
   cmake --build "$work/build" --target fuzz_properties -j "$(nproc)" >/dev/null
-  RC_PARAMS="seed=20261213 max_success=300 verbose_progress=0" \
-    "$work/build/fuzz_properties" >"$work/last.log" 2>&1
+  RC_PARAMS="seed=20261213 max_success=${2:-300} verbose_progress=0" \
+    "$work/build/fuzz_properties" --gtest_filter="${1:-*}" >"$work/last.log" 2>&1
 }
 
 caught=0
 missed=0
-try() {  # try NAME : run the properties on the mutated tree, then restore it
+try() {  # try NAME [FILTER CASES] : run the properties on the mutated tree, then restore it
   local name=$1
-  if run_props; then
+  if run_props "${2:-*}" "${3:-300}"; then
     echo "MISSED  $name"
     missed=$((missed + 1))
   else
@@ -100,6 +101,20 @@ mutate reference/op3_contract.cpp \
   "      common(lk.edges, lg.edges) != ring_edges.size() || common(lk.triangles, lg.triangles) != 0)
     {}"
 try "3D contraction without the link condition"
+
+# Rare: the nested flips of a 3D insertion are where such an edge can arise, so this one
+# gets 50,000 cases of the single-operation property (about 20 s).
+mutate reference/op3_flip.cpp \
+  "  if (!m_.elements_around_edge(apex[0], apex[1]).empty()) return Reason::link_condition;" \
+  ""
+mutate reference/op3_flip.cpp \
+  "        if (diagonal && !m_.elements_around_edge(r[p], r[q]).empty()) return Reason::link_condition;" \
+  ""
+mutate reference/op3_flip.cpp \
+  "      if (!m_.elements_containing(f, 3).empty()) return Reason::link_condition;" \
+  ""
+try "3D flips and edge removal may create an edge or face that already exists" \
+  "Operations.KeepInvariantsAndUndoToSnapshot" 50000
 
 echo "mutants: $caught caught, $missed missed"
 [ "$missed" -eq 0 ]
