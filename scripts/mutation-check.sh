@@ -2,8 +2,9 @@
 # Mutation check of the test suite: applies one deliberate bug at a time to a copy of the
 # committed source tree (git archive HEAD), rebuilds, runs the property tests
 # (fuzz_properties, seed 20261213, 300 cases each; one rare mutant gets 50,000 cases of
-# one property), and reports whether they caught the bug. A mutant that survives is a hole in
-# the properties. Usage: scripts/mutation-check.sh [WORKDIR]   (default build-mutation/)
+# one property), and reports whether they caught the bug. A mutant that survives is a
+# hole in the properties. Usage: scripts/mutation-check.sh [WORKDIR]
+# (default build-mutation/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 src=$(pwd)

@@ -2,8 +2,8 @@
 // kind of violation and the offending ids.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "fixtures.hpp"
 #include "invariants/checker.hpp"
