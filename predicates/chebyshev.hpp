@@ -2,10 +2,17 @@
 // section 4.4.2.1). Used to fill a cavity (insertion) and to smooth a vertex in 3D.
 //
 // The polytope is given by half-spaces n·x >= b (n need not be unit). The centre solves
-// the linear program
-//     maximize r  subject to  n_i·x - r |n_i| >= b_i,  lo <= x <= hi,  0 <= r
-// which CGAL's exact LP solver decides on the given doubles (|n_i| rounded once). The
-// result is rounded to doubles; callers judge it with the exact predicates, never with r.
+// the linear program in the D+1 unknowns (x, r)
+//     maximize r  subject to  n_i·x - r |n_i| >= b_i  and  lo <= x <= hi
+// (the box keeps the LP bounded even for half-spaces that do not close it; r is free, so
+// the LP is always feasible, and the polytope has interior exactly when r > 0).
+//
+// A centre is a *construction*, not a decision: callers round it to doubles and then judge
+// it with the exact predicates (is every face seen from inside? is every new element
+// positive?), never with r. So chebyshev_centre() solves the LP in double precision
+// (a small simplex method, chebyshev.cpp): solving it exactly would buy nothing, because
+// the exact answer is rounded to the same doubles and judged the same way. The exact LP,
+// on CGAL's solver, stays as the test oracle (chebyshev_centre_exact, chebyshev_exact.cpp).
 #pragma once
 
 #include <array>
@@ -21,16 +28,24 @@ struct HalfSpace {
 
 template <int D>
 struct ChebyshevResult {
-  bool found = false;  // the LP had an optimum with r > 0
+  bool found = false;  // the LP's optimum has r > 0: the polytope has interior
   std::array<double, D> centre{};
-  double radius = 0;
+  double radius = 0;  // the optimal r (may be <= 0 when not found)
 };
 
-// lo/hi bound the centre (a box around the polytope keeps the LP bounded even for
-// half-spaces that do not close it).
+// Double precision (the one the remesher uses). Deterministic: the same input gives the
+// same bits. A half-space with a zero or non-finite normal gives found = false.
 template <int D>
 ChebyshevResult<D> chebyshev_centre(const std::vector<HalfSpace<D>>& h,
                                     const std::array<double, D>& lo,
                                     const std::array<double, D>& hi);
+
+// The same LP solved exactly (CGAL's LP solver on the same doubles, |n_i| rounded once
+// in the same way), its answer rounded to doubles. Slow (hundreds of microseconds): only
+// the tests use it, as the oracle the double version is compared with.
+template <int D>
+ChebyshevResult<D> chebyshev_centre_exact(const std::vector<HalfSpace<D>>& h,
+                                          const std::array<double, D>& lo,
+                                          const std::array<double, D>& hi);
 
 }  // namespace revmesh::pred

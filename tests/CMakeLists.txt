@@ -11,6 +11,13 @@ function(revmesh_test name label)
 endfunction()
 
 revmesh_test(test_predicates unit predicates/test_predicates.cpp)
+# The double Chebyshev LP against the exact one (a RapidCheck property, fixed seed).
+add_executable(test_chebyshev predicates/test_chebyshev.cpp)
+target_link_libraries(test_chebyshev PRIVATE revmesh_predicates GTest::gtest_main rapidcheck
+  PkgConfig::GMP)
+target_include_directories(test_chebyshev PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_chebyshev PROPERTIES LABELS property DISCOVERY_TIMEOUT 60
+  ENVIRONMENT "RC_PARAMS=seed=20261216 max_success=20000 verbose_progress=0")
 revmesh_test(test_io unit reference/test_io.cpp)
 revmesh_test(test_mesh unit reference/test_mesh.cpp reference/test_quality.cpp)
 revmesh_test(test_checker unit invariants/test_checker.cpp)

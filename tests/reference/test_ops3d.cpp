@@ -7,7 +7,6 @@
 
 #include "fixtures.hpp"
 #include "invariants/checker.hpp"
-#include "predicates/chebyshev.hpp"
 #include "reference/remesher.hpp"
 
 using namespace revmesh;
@@ -344,26 +343,4 @@ TEST(Smoothing3D, MovesAnOffCentreVertexToTheChebyshevCentre) {
   // material position is the same point.
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(m.material(0)[k], 0.0, 1e-9);
   EXPECT_TRUE(check_mesh(m).ok());
-}
-
-TEST(Chebyshev, CentreOfACubeAndAnEmptyRegion) {
-  std::vector<pred::HalfSpace<3>> cube;
-  for (int k = 0; k < 3; ++k) {
-    pred::HalfSpace<3> lo, hi;
-    lo.n = {0, 0, 0};
-    hi.n = {0, 0, 0};
-    lo.n[k] = 1;
-    lo.b = 0;  // x_k >= 0
-    hi.n[k] = -1;
-    hi.b = -2;  // x_k <= 2
-    cube.push_back(lo);
-    cube.push_back(hi);
-  }
-  const auto c = pred::chebyshev_centre<3>(cube, {-10, -10, -10}, {10, 10, 10});
-  ASSERT_TRUE(c.found);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(c.centre[k], 1.0);
-  EXPECT_EQ(c.radius, 1.0);
-  // x >= 1 and x <= 0: empty.
-  std::vector<pred::HalfSpace<3>> empty = {{{1, 0, 0}, 1}, {{-1, 0, 0}, 0}};
-  EXPECT_FALSE((pred::chebyshev_centre<3>(empty, {-10, -10, -10}, {10, 10, 10}).found));
 }
