@@ -38,10 +38,13 @@ int orient(const double* const* p);
 double orient2d_double(const double* a, const double* b, const double* c);
 double orient3d_double(const double* a, const double* b, const double* c, const double* d);
 
-// Exact sum of signed simplex measures, as a rational number (GMP underneath).
+// Exact sum of signed simplex measures.
 // Signed measure of a triangle = det[b-a, c-a] / 2, of a tetrahedron = det[...] / 6.
 // Used for invariant I4 (domain preservation): the measure sum of the removed elements
-// must equal that of the added ones exactly.
+// must equal that of the added ones exactly. The sum is kept as a floating-point
+// expansion (a short list of doubles whose exact sum is the value, exact_measure.cpp),
+// with GMP rationals as the fallback for coordinates of extreme magnitude and for
+// printing. Adding a simplex does not allocate.
 class ExactMeasure {
  public:
   ExactMeasure();
@@ -57,6 +60,8 @@ class ExactMeasure {
                        int sign = +1);
   template <int D>
   void add_simplex(const double* const* p, int sign = +1);
+  // Adds sign * other.
+  void add(const ExactMeasure& other, int sign = +1);
 
   // -1, 0, +1 as *this <, ==, > other.
   int compare(const ExactMeasure& other) const;
@@ -66,9 +71,19 @@ class ExactMeasure {
   double to_double() const;       // nearest double (for reporting only)
   std::string to_string() const;  // exact rational as "p/q"
 
+  // The sum times 6 (the measure's unit here: tetrahedra are det / 6, triangles 3 det / 6)
+  // as a nonoverlapping expansion, smallest component first; the value is exactly the
+  // sum of the components. Capacity: see kCapacity; beyond it, the rational fallback.
+  static constexpr int kCapacity = 40;
+
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  void add_term(double t);  // adds one double exactly
+  void compress();
+  void to_big();  // switches to the rational fallback
+  double e_[kCapacity];
+  int n_ = 0;
+  struct Big;
+  std::unique_ptr<Big> big_;  // non-null: the value is big_'s rational (times 6)
 };
 
 }  // namespace revmesh::pred

@@ -85,6 +85,13 @@ class Mesh {
   // Elements containing all of the given vertices (sorted by id): the two elements of a
   // facet, the ring of an edge, the star of a vertex.
   std::vector<EId> elements_containing(const VId* vs, int n) const;
+  // The same without allocating: writes the first `cap` of them to out and returns how
+  // many there are in all.
+  int elements_containing(const VId* vs, int n, EId* out, int cap) const;
+  // Whether any element contains all of the given vertices (an edge or facet exists).
+  bool any_element_containing(const VId* vs, int n) const {
+    return elements_containing(vs, n, nullptr, 0) > 0;
+  }
   std::vector<EId> elements_around_edge(VId a, VId b) const {
     VId vs[2] = {a, b};
     return elements_containing(vs, 2);

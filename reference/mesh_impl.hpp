@@ -107,6 +107,22 @@ std::vector<EId> Mesh<D>::elements_containing(const VId* vs, int n) const {
 }
 
 template <int D>
+int Mesh<D>::elements_containing(const VId* vs, int n, EId* out, int cap) const {
+  if (n <= 0 || !vertex_alive(vs[0])) return 0;
+  // Scan the shortest incidence list among the given vertices.
+  VId from = vs[0];
+  for (int k = 1; k < n; ++k)
+    if (vertex_alive(vs[k]) && incident_[vs[k]].size() < incident_[from].size()) from = vs[k];
+  int found = 0;
+  for (EId e : incident_[from])
+    if (detail::contains_all<D>(elements_[e], vs, n)) {
+      if (found < cap) out[found] = e;
+      ++found;
+    }
+  return found;
+}
+
+template <int D>
 std::vector<VId> Mesh<D>::vertex_neighbors(VId v) const {
   std::vector<VId> out;
   for (EId e : incident_[v])

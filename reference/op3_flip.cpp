@@ -102,38 +102,72 @@ EdgeRing edge_ring(const Mesh<3>& m, VId a, VId b) {
   return out;
 }
 
-// What attempt() would judge of a candidate tet t before it exists: ok, or the first
-// reason it would refuse it for (material before world, as attempt() does), and its
-// world goodness.
-Reason candidate(const Mesh<3>& m, const Measure<3>& measure, bool control_mesh,
-                 const std::array<VId, 4>& t, double& goodness) {
+// The orientation of a candidate tet t (which need not exist) in one space.
+int orientation(const Mesh<3>& m, Space sp, const std::array<VId, 4>& t) {
+  return pred::orient3d(m.position(sp, t[0]).data(), m.position(sp, t[1]).data(),
+                        m.position(sp, t[2]).data(), m.position(sp, t[3]).data());
+}
+
+// The world goodness of a candidate tet t.
+double goodness_of(const Mesh<3>& m, const Measure<3>& measure, const std::array<VId, 4>& t) {
   const double* w[4];
   const double* mat[4];
   for (int i = 0; i < 4; ++i) {
     w[i] = m.world(t[i]).data();
     mat[i] = m.material(t[i]).data();
   }
-  goodness = -std::numeric_limits<double>::infinity();
-  if (control_mesh && pred::orient3d(mat[0], mat[1], mat[2], mat[3]) <= 0)
-    return Reason::inverted_material;
-  if (pred::orient3d(w[0], w[1], w[2], w[3]) <= 0) return Reason::inverted_world;
-  goodness = measure.goodness_of(measure.value_of(w, mat));
-  return Reason::ok;
+  return measure.goodness_of(measure.value_of(w, mat));
 }
 
 // The worst world goodness of existing elements.
-double worst_of(const Mesh<3>& m, const Measure<3>& measure, const std::vector<EId>& es) {
+template <class Ids>
+double worst_of(const Mesh<3>& m, const Measure<3>& measure, const Ids& es) {
   double worst = std::numeric_limits<double>::infinity();
   for (EId e : es) worst = std::min(worst, measure.goodness(m, e));
   return worst;
 }
 
+// The two tets on face a-b-c (t1 with apex d, t2 with apex e) and the face ordered as
+// seen from d, so that (f, d) keeps t1's orientation. `count` is the number of tets on
+// the face (2 for an interior face; 1 on the boundary; 0 if there is no such face).
+struct FaceConfig {
+  int count = 0;
+  EId t1 = kNone, t2 = kNone;
+  VId d = kNone, e = kNone;
+  Facet<3> f{};
+};
+
+FaceConfig face_config(const Mesh<3>& m, VId a, VId b, VId c) {
+  FaceConfig q;
+  const VId fv[3] = {a, b, c};
+  EId two[2];
+  q.count = m.elements_containing(fv, 3, two, 2);
+  if (q.count != 2) return q;
+  q.t1 = two[0];
+  q.t2 = two[1];
+  for (VId v : m.element(q.t1))
+    if (v != a && v != b && v != c) q.d = v;
+  for (VId v : m.element(q.t2))
+    if (v != a && v != b && v != c) q.e = v;
+  q.f = m.facet(q.t1, m.local_index(q.t1, q.d));
+  return q;
+}
+
+std::array<VId, 3> sorted3(VId a, VId b, VId c) {
+  std::array<VId, 3> v = {a, b, c};
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
 }  // namespace
 
-// Both flips below first evaluate the new tets without building them: a flip that
-// attempt() would refuse (a new tet not positive, or no strict improvement of the worst
-// tet: the region is exactly the removed tets) is refused for the same reason without
-// touching the mesh. Most candidate flips are refused, so this is where the time goes.
+// Both flips below first evaluate the new tets without building them, cheapest test
+// first: the exact orientation of every new tet in material space (where most candidate
+// flips fail), then in world space, then their world goodness against the worst of the
+// tets they replace (the region is exactly those tets). Only a flip that passes all three
+// (and its combinatorial precondition) is built, inside attempt(), which judges it again.
+// A flip rejected for one of these reasons depends only on the tets around its face or
+// edge, i.e. on the stars of its key vertices, so it is remembered (RejectionMemory).
 
 // ---- 2-3 flip -----------------------------------------------------------------------
 
@@ -141,135 +175,145 @@ template <>
 Reason Remesher<3>::can_flip23(VId a, VId b, VId c) const {
   if (!m_.vertex_alive(a) || !m_.vertex_alive(b) || !m_.vertex_alive(c))
     return Reason::no_such_edge;
-  const VId f[3] = {a, b, c};
-  const std::vector<EId> two = m_.elements_containing(f, 3);
-  if (two.empty()) return Reason::no_such_edge;
-  if (two.size() != 2) return Reason::boundary_edge;
-  VId apex[2];
-  for (int k = 0; k < 2; ++k)
-    for (VId v : m_.element(two[k]))
-      if (v != a && v != b && v != c) apex[k] = v;
-  if (!m_.elements_around_edge(apex[0], apex[1]).empty()) return Reason::link_condition;
+  const FaceConfig q = face_config(m_, a, b, c);
+  if (q.count == 0) return Reason::no_such_edge;
+  if (q.count != 2) return Reason::boundary_edge;
+  const VId de[2] = {q.d, q.e};
+  if (m_.any_element_containing(de, 2)) return Reason::link_condition;
   return Reason::ok;
 }
 
 template <>
 Reason Remesher<3>::flip23(VId a, VId b, VId c) {
-  return attempt("flip23", [&] {
-    const Reason why = can_flip23(a, b, c);
-    if (why != Reason::ok) return why;
-    const VId fv[3] = {a, b, c};
-    const std::vector<EId> two = m_.elements_containing(fv, 3);
-    // The face ordered as seen from t1's apex d: (f0, f1, f2, d) keeps t1's orientation.
-    const EId t1 = two[0], t2 = two[1];
-    VId d = kNone, e = kNone;
-    for (VId v : m_.element(t1))
-      if (v != a && v != b && v != c) d = v;
-    for (VId v : m_.element(t2))
-      if (v != a && v != b && v != c) e = v;
-    const Facet<3> f = m_.facet(t1, m_.local_index(t1, d));
-    const std::array<std::array<VId, 4>, 3> made = {
-        {{e, f[1], f[2], d}, {f[0], e, f[2], d}, {f[0], f[1], e, d}}};
-    double worst_new = std::numeric_limits<double>::infinity();
-    for (const auto& t : made) {
-      double g;
-      const Reason why_not = candidate(m_, measure_, cfg_.control_mesh, t, g);
-      if (why_not != Reason::ok) return why_not;
-      worst_new = std::min(worst_new, g);
-    }
-    if (!(worst_new > worst_of(m_, measure_, two))) return Reason::no_improvement;
-    m_.remove_element(t1);
-    m_.remove_element(t2);
-    for (const auto& t : made) m_.add_element(t);
-    return Reason::ok;
-  });
+  const RejectionMemory::Key key{Op::flip23, sorted3(a, b, c)};
+  Reason why;
+  if (recalled(key, why)) return why;
+  why = can_flip23(a, b, c);
+  if (why != Reason::ok && why != Reason::link_condition) {
+    note(Op::flip23, why);
+    return remembered(key, why);
+  }
+  const FaceConfig q = face_config(m_, a, b, c);
+  const Facet<3>& f = q.f;
+  const VId d = q.d, e = q.e;
+  // Each new tet is (f, d) with one corner of the face replaced by e.
+  const std::array<std::array<VId, 4>, 3> made = {
+      {{e, f[1], f[2], d}, {f[0], e, f[2], d}, {f[0], f[1], e, d}}};
+  auto refuse = [&](Reason r) {
+    note(Op::flip23, r);
+    return remembered(key, r);
+  };
+  if (cfg_.control_mesh)
+    for (const auto& t : made)
+      if (orientation(m_, Space::material, t) <= 0) return refuse(Reason::inverted_material);
+  for (const auto& t : made)
+    if (orientation(m_, Space::world, t) <= 0) return refuse(Reason::inverted_world);
+  const EId two[2] = {q.t1, q.t2};
+  const double worst_old = worst_of(m_, measure_, two);
+  for (const auto& t : made)
+    if (!(goodness_of(m_, measure_, t) > worst_old)) return refuse(Reason::no_improvement);
+  if (why == Reason::link_condition) return refuse(why);  // the new edge d-e exists
+  return remembered(key, attempt(Op::flip23, [&] {
+                      m_.remove_element(q.t1);
+                      m_.remove_element(q.t2);
+                      for (const auto& t : made) m_.add_element(t);
+                      return Reason::ok;
+                    }));
 }
 
 // ---- edge removal (3-2 flip when n = 3) ---------------------------------------------
 
 template <>
 Reason Remesher<3>::remove_edge(VId a, VId b) {
-  if (!m_.vertex_alive(a) || !m_.vertex_alive(b) || m_.elements_around_edge(a, b).empty()) {
-    note("edge_removal", Reason::no_such_edge);
-    return Reason::no_such_edge;
+  const RejectionMemory::Key key{Op::edge_removal, {std::min(a, b), std::max(a, b), kNone}};
+  Reason why;
+  if (recalled(key, why)) return why;
+  const VId ab[2] = {a, b};
+  if (!m_.vertex_alive(a) || !m_.vertex_alive(b) || !m_.any_element_containing(ab, 2)) {
+    note(Op::edge_removal, Reason::no_such_edge);
+    return remembered(key, Reason::no_such_edge);
   }
   const EdgeRing er = edge_ring(m_, a, b);
   const int n = static_cast<int>(er.ring.size());
-  const char* op = n == 3 ? "flip32" : "edge_removal";
-  if (n == 0) {
-    note(op, Reason::boundary_edge);
-    return Reason::boundary_edge;
-  }
-  if (n > cfg_.max_ring) {
-    note(op, Reason::ring_too_large);
-    return Reason::ring_too_large;
-  }
+  const Op op = n == 3 ? Op::flip32 : Op::edge_removal;
+  auto refuse = [&](Reason r) {
+    note(op, r);
+    return remembered(key, r);
+  };
+  if (n == 0) return refuse(Reason::boundary_edge);
+  if (n > cfg_.max_ring) return refuse(Reason::ring_too_large);
   const std::vector<VId>& r = er.ring;
-  // Goodness of the two new tets over ring triangle (i, k, j), i < k < j: (r_i, r_k, r_j,
-  // b) and (r_i, r_j, r_k, a); -inf if either is not positive where it must be.
+  const double worst_old = worst_of(m_, measure_, er.tets);
+  // The two new tets over ring triangle (i, k, j), i < k < j: (r_i, r_k, r_j, b) and
+  // (r_i, r_j, r_k, a). Its value is the worse of their goodnesses, or -inf if either is
+  // not positive (material space first, then world; the goodness only then).
   const double kNo = -std::numeric_limits<double>::infinity();
-  auto tet_goodness = [&](const std::array<VId, 4>& t) {
-    double g;
-    candidate(m_, measure_, cfg_.control_mesh, t, g);
-    return g;  // -inf if the tet would not be positive
-  };
   auto triangle = [&](int i, int k, int j) {
-    return std::min(tet_goodness({r[i], r[k], r[j], b}), tet_goodness({r[i], r[j], r[k], a}));
+    const std::array<VId, 4> below = {r[i], r[k], r[j], b}, above = {r[i], r[j], r[k], a};
+    if (cfg_.control_mesh && (orientation(m_, Space::material, below) <= 0 ||
+                              orientation(m_, Space::material, above) <= 0))
+      return kNo;
+    if (orientation(m_, Space::world, below) <= 0 || orientation(m_, Space::world, above) <= 0)
+      return kNo;
+    return std::min(goodness_of(m_, measure_, below), goodness_of(m_, measure_, above));
   };
-  // Klincsek's dynamic programme: best[i][j] is the best worst-goodness over
-  // triangulations of the sub-polygon r_i .. r_j, split[i][j] the apex achieving it.
-  std::vector<std::vector<double>> best(n, std::vector<double>(n, kNo));
-  std::vector<std::vector<int>> split(n, std::vector<int>(n, -1));
-  for (int i = 0; i + 1 < n; ++i) best[i][i + 1] = std::numeric_limits<double>::infinity();
+  // Klincsek's dynamic programme: best(i, j) is the best worst-goodness over
+  // triangulations of the sub-polygon r_i .. r_j, split(i, j) the apex achieving it.
+  // A triangulation with a tet that is not positive is worth -inf.
+  thread_local std::vector<double> best_buf;
+  thread_local std::vector<int> split_buf;
+  best_buf.assign(static_cast<std::size_t>(n) * n, kNo);
+  split_buf.assign(static_cast<std::size_t>(n) * n, -1);
+  auto best = [&](int i, int j) -> double& {
+    return best_buf[static_cast<std::size_t>(i) * n + j];
+  };
+  auto split = [&](int i, int j) -> int& { return split_buf[static_cast<std::size_t>(i) * n + j]; };
+  for (int i = 0; i + 1 < n; ++i) best(i, i + 1) = std::numeric_limits<double>::infinity();
   for (int len = 2; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;
       for (int k = i + 1; k < j; ++k) {
-        const double g = std::min({best[i][k], best[k][j], triangle(i, k, j)});
-        if (g > best[i][j]) {
-          best[i][j] = g;
-          split[i][j] = k;
+        if (best(i, k) == kNo || best(k, j) == kNo) continue;  // no sub-triangulation
+        const double g = std::min({best(i, k), best(k, j), triangle(i, k, j)});
+        if (g > best(i, j)) {
+          best(i, j) = g;
+          split(i, j) = k;
         }
       }
     }
-  if (split[0][n - 1] < 0) {
-    note(op, Reason::not_convex);
-    return Reason::not_convex;
-  }
-  if (!(best[0][n - 1] > worst_of(m_, measure_, er.tets))) {
-    note(op, Reason::no_improvement);
-    return Reason::no_improvement;
-  }
+  if (split(0, n - 1) < 0) return refuse(Reason::not_convex);
+  if (!(best(0, n - 1) > worst_old)) return refuse(Reason::no_improvement);
   std::vector<std::array<int, 3>> tris;
   std::vector<std::pair<int, int>> todo = {{0, n - 1}};
   while (!todo.empty()) {
     const auto [i, j] = todo.back();
     todo.pop_back();
     if (j - i < 2) continue;
-    const int k = split[i][j];
+    const int k = split(i, j);
     tris.push_back({i, k, j});
     todo.push_back({i, k});
     todo.push_back({k, j});
   }
-  return attempt(op, [&] {
-    // The new face (n = 3) or the diagonals (n > 3) must not exist elsewhere.
-    if (n == 3) {
-      const VId f[3] = {r[0], r[1], r[2]};
-      if (!m_.elements_containing(f, 3).empty()) return Reason::link_condition;
+  // The new face (n = 3) or the diagonals (n > 3) must not exist elsewhere.
+  if (n == 3) {
+    const VId face[3] = {r[0], r[1], r[2]};
+    if (m_.any_element_containing(face, 3)) return refuse(Reason::link_condition);
+  }
+  for (const auto& t : tris)
+    for (int s = 0; s < 3; ++s) {
+      const int p = t[s], q = t[(s + 1) % 3];
+      const bool diagonal = (q - p + n) % n != 1 && (p - q + n) % n != 1;
+      const VId pq[2] = {r[p], r[q]};
+      if (diagonal && m_.any_element_containing(pq, 2)) return refuse(Reason::link_condition);
     }
-    for (const auto& t : tris)
-      for (int s = 0; s < 3; ++s) {
-        const int p = t[s], q = t[(s + 1) % 3];
-        const bool diagonal = (q - p + n) % n != 1 && (p - q + n) % n != 1;
-        if (diagonal && !m_.elements_around_edge(r[p], r[q]).empty()) return Reason::link_condition;
-      }
-    for (EId e : er.tets) m_.remove_element(e);
-    for (const auto& [i, k, j] : tris) {
-      m_.add_element({r[i], r[k], r[j], b});
-      m_.add_element({r[i], r[j], r[k], a});
-    }
-    return Reason::ok;
-  });
+  return remembered(key, attempt(op, [&] {
+                      for (EId e : er.tets) m_.remove_element(e);
+                      for (const auto& [i, k, j] : tris) {
+                        m_.add_element({r[i], r[k], r[j], b});
+                        m_.add_element({r[i], r[j], r[k], a});
+                      }
+                      return Reason::ok;
+                    }));
 }
 
 }  // namespace revmesh

@@ -137,7 +137,7 @@ std::vector<EId> grow_star(const Mesh<3>& m, EId t, Point<3>& centre) {
 template <>
 Reason Remesher<3>::insert_vertex(EId t) {
   return attempt(
-      "insertion",
+      Op::insertion,
       [&] {
         if (!m_.element_alive(t)) return Reason::no_such_edge;
         Point<3> c;

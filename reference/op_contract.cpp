@@ -67,24 +67,31 @@ Reason Remesher<2>::can_contract_edge(VId keep, VId gone) const {
 // one is in op3_contract.cpp).
 template <int D>
 Reason Remesher<D>::contract_edge(VId keep, VId gone) {
-  return attempt("contraction", [&] {
-    const Reason why = can_contract_edge(keep, gone);
-    if (why != Reason::ok) return why;
-    const std::vector<EId> star = m_.incident(gone);  // copy: the list changes below
-    std::vector<Simplex<D>> reattached;
-    for (EId e : star) {
-      Simplex<D> s = m_.element(e);
-      m_.remove_element(e);
-      if (std::find(s.begin(), s.end(), keep) != s.end()) continue;  // on the edge
-      std::replace(s.begin(), s.end(), gone, keep);
-      reattached.push_back(s);
-    }
-    for (const auto& s : reattached) m_.add_element(s);
-    m_.remove_vertex(gone);
-    // Smoothing the kept vertex is part of the contraction; it is kept only if it helps.
-    if (!m_.is_boundary_vertex(keep)) smooth_vertex(keep);
-    return Reason::ok;
-  });
+  // The verdict depends only on the stars of keep and gone (RejectionMemory).
+  const RejectionMemory::Key key{Op::contraction, {keep, gone, kNone}};
+  Reason why;
+  if (recalled(key, why)) return why;
+  return remembered(key, attempt(Op::contraction, [&] {
+                      const Reason why = can_contract_edge(keep, gone);
+                      if (why != Reason::ok) return why;
+                      const std::vector<EId> star =
+                          m_.incident(gone);  // copy: the list changes below
+                      std::vector<Simplex<D>> reattached;
+                      for (EId e : star) {
+                        Simplex<D> s = m_.element(e);
+                        m_.remove_element(e);
+                        if (std::find(s.begin(), s.end(), keep) != s.end())
+                          continue;  // on the edge
+                        std::replace(s.begin(), s.end(), gone, keep);
+                        reattached.push_back(s);
+                      }
+                      for (const auto& s : reattached) m_.add_element(s);
+                      m_.remove_vertex(gone);
+                      // Smoothing the kept vertex is part of the contraction; it is kept only if it
+                      // helps.
+                      if (!m_.is_boundary_vertex(keep)) smooth_vertex(keep);
+                      return Reason::ok;
+                    }));
 }
 
 template Reason Remesher<2>::contract_edge(VId, VId);

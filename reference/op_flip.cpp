@@ -16,6 +16,8 @@
 //   material space when the control mesh is on.
 // Postcondition: same vertices, same region, edge c-d instead of a-b.
 // Inverse: the flip of c-d (the journal undoes it; nobody calls it for that).
+#include <algorithm>
+
 #include "predicates/predicates.hpp"
 #include "reference/remesher.hpp"
 
@@ -73,16 +75,21 @@ Reason Remesher<2>::can_flip_edge(VId a, VId b) const {
 
 template <>
 Reason Remesher<2>::flip_edge(VId a, VId b) {
-  return attempt("flip", [&] {
-    const Reason why = can_flip_edge(a, b);
-    if (why != Reason::ok) return why;
-    const FlipQuad q = find_quad(m_, a, b);
-    m_.remove_element(q.t1);
-    m_.remove_element(q.t2);
-    m_.add_element({a, q.d, q.c});
-    m_.add_element({q.d, b, q.c});
-    return Reason::ok;
-  });
+  // The verdict depends only on the two triangles on a-b, but for the link condition,
+  // which is never remembered (RejectionMemory).
+  const RejectionMemory::Key key{Op::flip, {std::min(a, b), std::max(a, b), kNone}};
+  Reason why;
+  if (recalled(key, why)) return why;
+  return remembered(key, attempt(Op::flip, [&] {
+                      const Reason why = can_flip_edge(a, b);
+                      if (why != Reason::ok) return why;
+                      const FlipQuad q = find_quad(m_, a, b);
+                      m_.remove_element(q.t1);
+                      m_.remove_element(q.t2);
+                      m_.add_element({a, q.d, q.c});
+                      m_.add_element({q.d, b, q.c});
+                      return Reason::ok;
+                    }));
 }
 
 }  // namespace revmesh

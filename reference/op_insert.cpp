@@ -38,7 +38,7 @@ std::vector<EId> dig_cavity(const Mesh<2>& m, EId t, const Point<2>& p) {
 
 template <>
 Reason Remesher<2>::insert_vertex(EId t) {
-  return attempt("insertion", [&] {
+  return attempt(Op::insertion, [&] {
     if (!m_.element_alive(t)) return Reason::no_such_edge;
     const auto c = m_.corners(Space::world, t);
     if (pred::orient2d(c[0], c[1], c[2]) <= 0) return Reason::degenerate;

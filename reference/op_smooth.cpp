@@ -73,16 +73,20 @@ bool Remesher<3>::smoothing_target(VId v, Point<3>& centre) const {
 
 template <int D>
 Reason Remesher<D>::smooth_vertex(VId v) {
-  const Reason why = can_smooth_vertex(v);
+  // Everything below depends only on v's star (RejectionMemory).
+  const RejectionMemory::Key key{Op::smoothing, {v, kNone, kNone}};
+  Reason why;
+  if (recalled(key, why)) return why;
+  why = can_smooth_vertex(v);
   if (why != Reason::ok) {
-    note("smoothing", why);
-    return why;
+    note(Op::smoothing, why);
+    return remembered(key, why);
   }
   const std::vector<EId> star = m_.incident(v);
   Point<D> target;
   if (!smoothing_target(v, target)) {
-    note("smoothing", Reason::degenerate);
-    return Reason::degenerate;
+    note(Op::smoothing, Reason::degenerate);
+    return remembered(key, Reason::degenerate);
   }
   // Evaluate the candidates (each tried and rolled back), keep the best valid one.
   double best = -std::numeric_limits<double>::infinity();
@@ -117,14 +121,14 @@ Reason Remesher<D>::smooth_vertex(VId v) {
     }
   }
   if (!found) {
-    note("smoothing", why_not);
-    return why_not;
+    note(Op::smoothing, why_not);
+    return remembered(key, why_not);
   }
-  return attempt("smoothing", [&] {
-    m_.set_world(v, best_world);
-    m_.set_material(v, best_material);
-    return Reason::ok;
-  });
+  return remembered(key, attempt(Op::smoothing, [&] {
+                      m_.set_world(v, best_world);
+                      m_.set_material(v, best_material);
+                      return Reason::ok;
+                    }));
 }
 
 template Reason Remesher<2>::can_smooth_vertex(VId) const;

@@ -47,7 +47,7 @@ bool Remesher<D>::topological_pass(std::vector<EId>& A) {
   if constexpr (D == 2) {
     for (const auto& [a, b] : edges_of(m_, A)) {
       const Reason r = flip_edge(a, b);
-      in_pass("topological", r);
+      in_pass(Pass::topological, r);
       if (r == Reason::ok) {
         changed = true;
         merge_touched(A);
@@ -62,13 +62,13 @@ bool Remesher<D>::topological_pass(std::vector<EId>& A) {
       for (int i = 0; i < 4 && !removed; ++i)
         for (int j = i + 1; j < 4 && !removed; ++j) {
           const Reason r = remove_edge(s[i], s[j]);
-          in_pass("topological", r);
+          in_pass(Pass::topological, r);
           removed = r == Reason::ok;
         }
       for (int i = 0; i < 4 && !removed; ++i) {
         const Facet<3> f = m_.facet(t, i);
         const Reason r = flip23(f[0], f[1], f[2]);
-        in_pass("topological", r);
+        in_pass(Pass::topological, r);
         removed = r == Reason::ok;
       }
       if (removed) {
@@ -88,7 +88,7 @@ void Remesher<D>::contraction_pass(std::vector<EId>& A) {
     if (!m_.vertex_alive(a) || !m_.vertex_alive(b)) continue;
     Reason r = contract_edge(a, b);
     if (r != Reason::ok) r = contract_edge(b, a);
-    in_pass("contraction", r);
+    in_pass(Pass::contraction, r);
     if (r == Reason::ok) merge_touched(A);
   }
   keep_alive_unique(m_, A);
@@ -101,7 +101,7 @@ void Remesher<D>::insertion_pass(std::vector<EId>& A) {
   for (EId t : current) {
     if (!m_.element_alive(t) || !is_bad_goodness(measure_.goodness(m_, t))) continue;
     const Reason r = insert_vertex(t);
-    in_pass("insertion", r);
+    in_pass(Pass::insertion, r);
     if (r == Reason::ok) merge_touched(A);
   }
   keep_alive_unique(m_, A);
@@ -119,7 +119,7 @@ void Remesher<D>::smoothing_pass(std::vector<EId>& A) {
   for (VId v : verts) {
     if (!m_.vertex_alive(v) || m_.is_boundary_vertex(v)) continue;
     const Reason r = smooth_vertex(v);
-    in_pass("smoothing", r);
+    in_pass(Pass::smoothing, r);
     if (r == Reason::ok) A.insert(A.end(), m_.incident(v).begin(), m_.incident(v).end());
   }
   keep_alive_unique(m_, A);
@@ -149,6 +149,14 @@ void Remesher<D>::improve_element(EId t) {
 // is improved.
 template <int D>
 std::size_t Remesher<D>::remesh_step() {
+  // Inside the step only the remesher changes the mesh, so its rejection memory is valid
+  // (the deformation before it has moved the world: forget the last step's).
+  memory_.new_step();
+  remembering_ = cfg_.remember_rejections;
+  struct Forget {
+    bool& flag;
+    ~Forget() { flag = false; }
+  } forget{remembering_};
   std::vector<std::pair<double, EId>> bad;
   for (EId e = 0; e < m_.element_slots(); ++e) {
     if (!m_.element_alive(e)) continue;

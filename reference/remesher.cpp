@@ -42,19 +42,125 @@ const char* reason_name(Reason r) {
       return "ring_too_large";
     case Reason::no_improvement:
       return "no_improvement";
+    case Reason::count:
+      break;
+  }
+  return "?";
+}
+
+const char* op_name(Op op) {
+  switch (op) {
+    case Op::flip:
+      return "flip";
+    case Op::flip23:
+      return "flip23";
+    case Op::flip32:
+      return "flip32";
+    case Op::edge_removal:
+      return "edge_removal";
+    case Op::contraction:
+      return "contraction";
+    case Op::insertion:
+      return "insertion";
+    case Op::smoothing:
+      return "smoothing";
+    case Op::count:
+      break;
+  }
+  return "?";
+}
+
+const char* pass_name(Pass p) {
+  switch (p) {
+    case Pass::topological:
+      return "topological";
+    case Pass::contraction:
+      return "contraction";
+    case Pass::insertion:
+      return "insertion";
+    case Pass::smoothing:
+      return "smoothing";
+    case Pass::count:
+      break;
   }
   return "?";
 }
 
 std::int64_t RemeshStats::applied() const {
   std::int64_t n = 0;
-  for (const auto& [k, c] : ops) n += c.applied;
+  for (const auto& c : ops) n += c.applied;
   return n;
 }
 std::int64_t RemeshStats::rejected() const {
   std::int64_t n = 0;
-  for (const auto& [k, c] : ops) n += c.rejected;
+  for (const auto& c : ops) n += c.rejected;
   return n;
+}
+std::int64_t RemeshStats::skipped() const {
+  std::int64_t n = 0;
+  for (const auto& c : ops) n += c.skipped;
+  return n;
+}
+
+// ---- rejection memory ---------------------------------------------------------------
+
+std::size_t RejectionMemory::hash(const Key& k) {
+  std::uint64_t h = static_cast<std::uint64_t>(k.op) + 0x9e3779b97f4a7c15ull;
+  for (VId v : k.v) {
+    h ^= static_cast<std::uint32_t>(v);
+    h *= 0xbf58476d1ce4e5b9ull;
+    h ^= h >> 31;
+  }
+  return static_cast<std::size_t>(h);
+}
+
+Reason RejectionMemory::recall(const Key& k) const {
+  if (table_.empty()) return Reason::ok;
+  const std::size_t mask = table_.size() - 1;
+  for (std::size_t i = hash(k) & mask;; i = (i + 1) & mask) {
+    const Entry& e = table_[i];
+    if (e.time == 0) return Reason::ok;
+    if (!(e.key == k)) continue;
+    if (e.time < forget_before_) return Reason::ok;
+    for (VId v : k.v)
+      if (v != kNone && static_cast<std::size_t>(v) < changed_.size() && changed_[v] >= e.time)
+        return Reason::ok;
+    return e.reason;
+  }
+}
+
+void RejectionMemory::insert(const Entry& entry) {
+  const std::size_t mask = table_.size() - 1;
+  for (std::size_t i = hash(entry.key) & mask;; i = (i + 1) & mask) {
+    Entry& e = table_[i];
+    if (e.time != 0 && !(e.key == entry.key)) continue;
+    if (e.time == 0) ++used_;
+    e = entry;
+    return;
+  }
+}
+
+void RejectionMemory::remember(const Key& k, Reason r) {
+  if (2 * (used_ + 1) > table_.size()) {
+    // Grow (or just drop what a new step made stale), keeping the current entries with
+    // their times.
+    std::vector<Entry> old;
+    old.swap(table_);
+    std::size_t live = 0;
+    for (const Entry& e : old) live += e.time >= forget_before_;
+    std::size_t size = 64;
+    while (size < 4 * (live + 1)) size *= 2;
+    table_.assign(size, Entry{});
+    used_ = 0;
+    for (const Entry& e : old)
+      if (e.time >= forget_before_) insert(e);
+  }
+  insert({k, clock_, r});
+}
+
+void RejectionMemory::touch(VId v) {
+  if (static_cast<std::size_t>(v) >= changed_.size()) changed_.resize(v + 1, 0);
+  changed_[v] = clock_;
 }
 
 template <int D>
@@ -72,32 +178,76 @@ bool Remesher<D>::is_bad_goodness(double g) const {
 }
 
 template <int D>
-void Remesher<D>::note(const char* op, Reason r) {
-  auto& c = stats_.ops[op];
+void Remesher<D>::note(Op op, Reason r) {
+  Counter& c = stats_.of(op);
   if (r == Reason::ok) {
     ++c.applied;
   } else {
     ++c.rejected;
-    ++c.reasons[reason_name(r)];
+    ++c.reasons[static_cast<int>(r)];
   }
 }
 
 template <int D>
-void Remesher<D>::in_pass(const char* pass, Reason r) {
-  auto& c = stats_.passes[pass];
+void Remesher<D>::in_pass(Pass pass, Reason r) {
+  Counter& c = stats_.of(pass);
   r == Reason::ok ? ++c.applied : ++c.rejected;
+}
+
+template <int D>
+bool Remesher<D>::recalled(const RejectionMemory::Key& k, Reason& r) {
+  if (!remembering_ || !open_.empty()) return false;
+  r = memory_.recall(k);
+  if (r == Reason::ok) return false;
+  if (cfg_.check_rejection_memory) {
+    // Try it anyway; remembered() then compares the verdict with the one recalled.
+    recall_check_ = {true, k, r};
+    return false;
+  }
+  ++stats_.of(k.op).skipped;
+  return true;
+}
+
+// Which verdicts depend only on the stars of an operation's key vertices. The link
+// condition (an edge or face elsewhere, between other vertices) and the winding of the
+// touched vertices' stars (not_injective) look further, so they are never remembered.
+template <int D>
+Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r) {
+  if (recall_check_.pending && recall_check_.key == k) {
+    recall_check_.pending = false;
+    if (r != recall_check_.reason)
+      throw std::logic_error(std::string("rejection memory: ") + op_name(k.op) + " at vertices " +
+                             std::to_string(k.v[0]) + " " + std::to_string(k.v[1]) + " " +
+                             std::to_string(k.v[2]) + " was remembered as " +
+                             reason_name(recall_check_.reason) + " but is now " + reason_name(r));
+  }
+  if (remembering_ && open_.empty() && r != Reason::ok && r != Reason::link_condition &&
+      r != Reason::not_injective)
+    memory_.remember(k, r);
+  return r;
+}
+
+template <int D>
+void Remesher<D>::touch(const Footprint<D>& fp) {
+  for (const auto& s : fp.removed)
+    for (VId v : s) memory_.touch(v);
+  for (const auto& s : fp.added)
+    for (VId v : s) memory_.touch(v);
+  for (VId v : fp.moved)
+    for (EId e : m_.incident(v))
+      for (VId w : m_.element(e)) memory_.touch(w);
+  memory_.tick();
 }
 
 template <int D>
 void Remesher<D>::flush_piece(Open& o) {
   if (observer_.describe && m_.mark() > o.unflushed)
-    pending_.push_back(observer_.describe(o.op, o.unflushed));
+    pending_.push_back(observer_.describe(op_name(o.op), o.unflushed));
   o.unflushed = m_.mark();
 }
 
 template <int D>
-Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutate,
-                            bool nested_pieces) {
+Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pieces) {
   const std::size_t begin = m_.mark();
   const bool reported = open_.empty() || (open_.back().reported && open_.back().split);
   if (reported && !open_.empty()) flush_piece(open_.back());  // the enclosing piece so far
@@ -116,11 +266,15 @@ Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutat
   } close{*this, pending_.size()};
   const bool top_level = open_.size() == 1;
   Reason r = mutate();
+  if (r != Reason::ok) {
+    note(op, r);
+    return r;  // the transaction rolls back
+  }
   // The change as plain data, judged and (in local mode) verified from the same copy.
   const Footprint<D> fp = footprint_since(m_, begin);
-  if (r == Reason::ok) r = judge(fp);
+  r = judge(fp);
   note(op, r);
-  if (r != Reason::ok) return r;  // the transaction rolls back
+  if (r != Reason::ok) return r;
   // A nested operation (the smoothing inside an insertion, say) sees its enclosing
   // operation half done; the enclosing one verifies the whole change when it ends.
   if (cfg_.verify != VerifyMode::off && top_level) {
@@ -140,10 +294,12 @@ Reason Remesher<D>::attempt(const char* op, const std::function<Reason()>& mutat
     }
     if (!relevant.ok())
       throw InvariantViolation(
-          std::string("operation ") + op + " broke an invariant:\n" + relevant.summary(), relevant);
+          std::string("operation ") + op_name(op) + " broke an invariant:\n" + relevant.summary(),
+          relevant);
   }
   tx.commit();
   close.kept = true;
+  if (top_level) touch(fp);
   if (!reported) return Reason::ok;  // part of the enclosing operation's piece
   flush_piece(open_.back());
   if (top_level) {
@@ -231,10 +387,13 @@ bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const
 #define REVMESH_REMESHER_MEMBERS(D)                                                         \
   template double Remesher<D>::worst_goodness(const std::vector<EId>&) const;               \
   template bool Remesher<D>::is_bad_goodness(double) const;                                 \
-  template void Remesher<D>::note(const char*, Reason);                                     \
-  template void Remesher<D>::in_pass(const char*, Reason);                                  \
+  template void Remesher<D>::note(Op, Reason);                                              \
+  template void Remesher<D>::in_pass(Pass, Reason);                                         \
+  template bool Remesher<D>::recalled(const RejectionMemory::Key&, Reason&);                \
+  template Reason Remesher<D>::remembered(const RejectionMemory::Key&, Reason);             \
+  template void Remesher<D>::touch(const Footprint<D>&);                                    \
   template void Remesher<D>::flush_piece(Open&);                                            \
-  template Reason Remesher<D>::attempt(const char*, const std::function<Reason()>&, bool);  \
+  template Reason Remesher<D>::attempt(Op, FunctionRef<Reason()>, bool);                    \
   template Reason Remesher<D>::judge(const Footprint<D>&);                                  \
   template bool Remesher<D>::interpolate_material(const std::vector<EId>&, const Point<D>&, \
                                                   Point<D>&) const;

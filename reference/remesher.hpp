@@ -13,11 +13,14 @@
 // otherwise the transaction rolls back. Nobody writes inverse code.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
-#include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "invariants/checker.hpp"
@@ -30,7 +33,7 @@ namespace revmesh {
 enum class VerifyMode { off, local, full };
 
 // Why an operation was not applied.
-enum class Reason {
+enum class Reason : std::uint8_t {
   ok,
   no_such_edge,           // the edge / element does not exist
   boundary_edge,          // a flip of an edge with only one element
@@ -45,8 +48,25 @@ enum class Reason {
   degenerate,             // the construction degenerates (e.g. empty cavity)
   ring_too_large,         // edge removal of a ring larger than the configured maximum
   no_improvement,         // valid, but the worst world goodness did not strictly improve
+  count
 };
 const char* reason_name(Reason r);
+
+// The operations, by their trace names (op_name).
+enum class Op : std::uint8_t {
+  flip,  // 2D
+  flip23,
+  flip32,
+  edge_removal,
+  contraction,
+  insertion,
+  smoothing,
+  count
+};
+const char* op_name(Op op);
+
+enum class Pass : std::uint8_t { topological, contraction, insertion, smoothing, count };
+const char* pass_name(Pass p);
 
 struct RemeshConfig {
   double threshold = 0.5;    // q_min for quality, d_max for energy
@@ -55,19 +75,91 @@ struct RemeshConfig {
   VerifyMode verify = VerifyMode::local;
   int max_ring = 7;                // edge removal: largest ring tried
   int max_topological_rounds = 8;  // bound on "while TopologicalPass changes the mesh"
+  // Do not try again an operation rejected on a neighbourhood that has not changed since
+  // (in the same step). Changes nothing but the work done; off only to test that claim.
+  bool remember_rejections = true;
+  // Tests: never skip; instead try every remembered rejection again and throw
+  // std::logic_error if the verdict differs from the one remembered.
+  bool check_rejection_memory = false;
 };
 
 // Counters of one kind of operation or pass.
 struct Counter {
   std::int64_t applied = 0, rejected = 0;
-  std::map<std::string, std::int64_t> reasons;  // rejected, by reason
+  // Not tried again: rejected before on the same, unchanged neighbourhood, so rejected
+  // again for the same reason without the work (counted neither in `rejected` nor in
+  // `reasons`).
+  std::int64_t skipped = 0;
+  std::array<std::int64_t, static_cast<int>(Reason::count)> reasons{};  // rejected, by reason
+  bool used() const { return applied || rejected || skipped; }
 };
 
 struct RemeshStats {
-  std::map<std::string, Counter> ops;     // by operation name
-  std::map<std::string, Counter> passes;  // by pass name: applied = ops kept in the pass
+  std::array<Counter, static_cast<int>(Op::count)> ops;       // by operation
+  std::array<Counter, static_cast<int>(Pass::count)> passes;  // applied = ops kept in the pass
+  Counter& of(Op op) { return ops[static_cast<int>(op)]; }
+  const Counter& of(Op op) const { return ops[static_cast<int>(op)]; }
+  Counter& of(Pass p) { return passes[static_cast<int>(p)]; }
+  const Counter& of(Pass p) const { return passes[static_cast<int>(p)]; }
   std::int64_t applied() const;
   std::int64_t rejected() const;
+  std::int64_t skipped() const;
+};
+
+// A non-owning reference to a callable (the operation body attempt() runs): unlike
+// std::function it never allocates.
+template <class Signature>
+class FunctionRef;
+template <class R, class... Args>
+class FunctionRef<R(Args...)> {
+ public:
+  template <class F, class = std::enable_if_t<!std::is_same_v<std::decay_t<F>, FunctionRef>>>
+  FunctionRef(F&& f)  // NOLINT: implicit, like std::function
+      : object_(const_cast<void*>(static_cast<const void*>(std::addressof(f)))),
+        call_([](void* o, Args... a) -> R {
+          return (*static_cast<std::remove_reference_t<F>*>(o))(std::forward<Args>(a)...);
+        }) {}
+  R operator()(Args... a) const { return call_(object_, std::forward<Args>(a)...); }
+
+ private:
+  void* object_;
+  R (*call_)(void*, Args...);
+};
+
+// Rejections remembered per neighbourhood. Every vertex carries the time its star last
+// changed (an element containing it added, removed, or reshaped by a moved vertex); a
+// rejection is stored with its time. An operation whose verdict depends only on the stars
+// of its key vertices (listed by the operation) and that was rejected at time t is
+// rejected again, for the same reason, as long as none of those stars changed after t.
+class RejectionMemory {
+ public:
+  struct Key {
+    Op op;
+    std::array<VId, 3> v;  // the operation's key vertices, as the operation orders them
+    bool operator==(const Key& o) const { return op == o.op && v == o.v; }
+  };
+  // The reason k was rejected for, if it was and nothing it depends on changed since.
+  Reason recall(const Key& k) const;
+  void remember(const Key& k, Reason r);
+  // The star of v changed now.
+  void touch(VId v);
+  // A new step: forget every rejection (the deformation moved the world).
+  void new_step() { forget_before_ = ++clock_; }
+  // Committed change: advance the clock (stamps after this are "later").
+  void tick() { ++clock_; }
+
+ private:
+  struct Entry {
+    Key key;
+    std::uint64_t time = 0;  // 0: empty slot
+    Reason reason = Reason::ok;
+  };
+  static std::size_t hash(const Key& k);
+  void insert(const Entry& e);
+  std::vector<std::uint64_t> changed_;  // per vertex slot
+  std::vector<Entry> table_;            // open addressing, linear probing
+  std::size_t used_ = 0;
+  std::uint64_t clock_ = 1, forget_before_ = 1;
 };
 
 // An invariant violated inside revmesh: a bug (exit code 3).
@@ -140,7 +232,7 @@ class Remesher {
   // Runs mutate() in a transaction; keeps the change only if mutate() returns ok and
   // the footprint passes the acceptance rule (and the verification). Public for tests.
   // With nested_pieces, the nested operations it keeps are traced as pieces of their own.
-  Reason attempt(const char* op, const std::function<Reason()>& mutate, bool nested_pieces = false);
+  Reason attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pieces = false);
 
   // Material position of a world point, by barycentric interpolation through the
   // element of `candidates` that contains it in world space (exact containment test).
@@ -150,8 +242,14 @@ class Remesher {
 
  private:
   Reason judge(const Footprint<D>& fp);
-  void note(const char* op, Reason r);
-  void in_pass(const char* pass, Reason r);
+  void note(Op op, Reason r);
+  void in_pass(Pass pass, Reason r);
+  // The rejection memory, consulted and fed only at top level: inside an operation the
+  // mesh holds changes that may yet be rolled back. recalled() counts a skip.
+  bool recalled(const RejectionMemory::Key& k, Reason& r);
+  Reason remembered(const RejectionMemory::Key& k, Reason r);
+  // A kept top-level change: the stars of every vertex it touched changed now.
+  void touch(const Footprint<D>& fp);
   void merge_touched(std::vector<EId>& A) const;
   // Where smooth_vertex() moves v: the average of its neighbours (2D) or the Chebyshev
   // centre of its star (3D). False if there is none.
@@ -162,10 +260,17 @@ class Remesher {
   RemeshConfig cfg_;
   Observer observer_;
   RemeshStats stats_;
+  RejectionMemory memory_;
+  bool remembering_ = false;
+  struct RecallCheck {
+    bool pending = false;
+    RejectionMemory::Key key{};
+    Reason reason = Reason::ok;
+  } recall_check_;  // inside remesh_step(), where only the remesher mutates
   // The operations under way, outermost first, each with the journal mark from which its
   // changes are not yet described (see Observer), and the pieces described so far.
   struct Open {
-    const char* op;
+    Op op;
     std::size_t unflushed;
     bool reported;  // a piece of its own (else part of an enclosing operation's piece)
     bool split;     // its nested operations are pieces of their own

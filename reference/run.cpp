@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -34,7 +35,11 @@ nlohmann::ordered_json counter_json(const Counter& c) {
   nlohmann::ordered_json j;
   j["applied"] = c.applied;
   j["rejected"] = c.rejected;
-  j["rejected_by_reason"] = c.reasons;
+  j["skipped"] = c.skipped;
+  std::map<std::string, std::int64_t> reasons;  // by name, as every report orders them
+  for (int r = 0; r < static_cast<int>(Reason::count); ++r)
+    if (c.reasons[r]) reasons[reason_name(static_cast<Reason>(r))] = c.reasons[r];
+  j["rejected_by_reason"] = reasons;
   return j;
 }
 
@@ -70,6 +75,8 @@ class Driver {
     c.threshold = *o_.threshold;
     c.iterations = o_.iterations;
     c.control_mesh = !o_.no_control_mesh;
+    c.remember_rejections = !o_.retry_rejected;
+    c.check_rejection_memory = o_.check_rejection_memory;
     c.verify = o_.verify == "off"    ? VerifyMode::off
                : o_.verify == "full" ? VerifyMode::full
                                      : VerifyMode::local;
@@ -302,11 +309,18 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   };
   j["initial"] = phase_json(initial_);
   j["final"] = phase_json(final_);
-  j["totals"] = {{"ops_applied", remesher_.stats().applied()},
-                 {"ops_rejected", remesher_.stats().rejected()}};
-  for (const auto& [name, c] : remesher_.stats().ops) j["operations"][name] = counter_json(c);
-  for (const auto& [name, c] : remesher_.stats().passes)
-    j["passes"][name] = {{"kept", c.applied}, {"rejected", c.rejected}};
+  const RemeshStats& rs = remesher_.stats();
+  j["totals"] = {{"ops_applied", rs.applied()},
+                 {"ops_rejected", rs.rejected()},
+                 {"ops_skipped", rs.skipped()}};
+  std::map<std::string, const Counter*> ops, passes;  // by name
+  for (int op = 0; op < static_cast<int>(Op::count); ++op)
+    if (rs.ops[op].used()) ops[op_name(static_cast<Op>(op))] = &rs.ops[op];
+  for (int p = 0; p < static_cast<int>(Pass::count); ++p)
+    if (rs.passes[p].used()) passes[pass_name(static_cast<Pass>(p))] = &rs.passes[p];
+  for (const auto& [name, c] : ops) j["operations"][name] = counter_json(*c);
+  for (const auto& [name, c] : passes)
+    j["passes"][name] = {{"kept", c->applied}, {"rejected", c->rejected}};
   j["all_steps_injective"] = out.steps_with_inverted == 0 && out.exit_code != kExitBug;
   j["steps_with_inverted"] = out.steps_with_inverted;
   j["restored"] = o_.undo ? nlohmann::ordered_json(out.restored) : nlohmann::ordered_json();

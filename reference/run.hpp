@@ -27,6 +27,8 @@ struct RunOptions {
   std::string frames = "all";  // all | none | K
   std::string out = "out/run";
   bool quiet = false;
+  bool retry_rejected = false;          // RemeshConfig::remember_rejections off
+  bool check_rejection_memory = false;  // tests: RemeshConfig::check_rejection_memory
 };
 
 // Returns the exit code (see commands.hpp).

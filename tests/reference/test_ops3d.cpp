@@ -91,7 +91,7 @@ TEST(EdgeRemoval, ThreeTwoFlipOfALongEdge) {
   EXPECT_EQ(m.elements_containing(face, 3).size(), 2u);
   EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
   EXPECT_TRUE(total_measure(m, Space::world) == volume);
-  EXPECT_EQ(r.stats().ops.at("flip32").applied, 1);
+  EXPECT_EQ(r.stats().of(Op::flip32).applied, 1);
 }
 
 // Removes edge 0-1 of ring_mesh(n, h) for a range of heights h; every kept removal must
@@ -113,7 +113,7 @@ int removals_kept(int n, RemeshConfig cfg, Mesh<3> (*make)(int, double)) {
       EXPECT_GT(worst(m, q), before) << n << " " << h;
       EXPECT_TRUE(check_mesh(m).ok()) << n << " " << h << check_mesh(m).summary();
       EXPECT_TRUE(total_measure(m, Space::world) == volume) << n << " " << h;
-      EXPECT_EQ(r.stats().ops.at(n == 3 ? "flip32" : "edge_removal").applied, 1);
+      EXPECT_EQ(r.stats().of(n == 3 ? Op::flip32 : Op::edge_removal).applied, 1);
     } else {
       EXPECT_EQ(why, Reason::no_improvement) << n << " " << h;
       EXPECT_EQ(m.first_difference(snapshot), "");

@@ -135,6 +135,39 @@ TEST(RunEndToEnd3D, BarVerifyFullUndoRestores) {
   }
 }
 
+// The rejection memory only saves work. With it, without it (--retry-rejected), and
+// checked (every remembered rejection tried again and its verdict compared, which throws
+// on a difference), a run writes the same final mesh and the same trace.
+TEST(RunEndToEnd, RejectionMemoryChangesNothing) {
+  for (const std::string mesh : {"builtin:bar", "builtin:rect"}) {
+    std::string final_bytes, trace_bytes;
+    for (int variant = 0; variant < 3; ++variant) {
+      const fs::path dir = scratch("memory_" + mesh.substr(8) + std::to_string(variant));
+      RunOptions o;
+      o.mesh = mesh;
+      o.steps = 30;
+      o.frames = "none";
+      o.retry_rejected = variant == 1;
+      o.check_rejection_memory = variant == 2;
+      o.trace = (dir / "trace.jsonl").string();
+      o.out = dir.string();
+      o.quiet = true;
+      ASSERT_EQ(run_driver(o).exit_code, 0) << mesh << " " << variant;
+      const std::string summary = slurp(dir / "summary.json");
+      const bool skipped = summary.find("\"ops_skipped\": 0") == std::string::npos;
+      EXPECT_EQ(skipped, variant == 0) << mesh << " " << variant;  // not vacuous
+      if (variant == 0) {
+        final_bytes = slurp(dir / "final.vtu");
+        trace_bytes = slurp(dir / "trace.jsonl");
+        EXPECT_FALSE(trace_bytes.empty());
+      } else {
+        EXPECT_EQ(slurp(dir / "final.vtu"), final_bytes) << mesh << " " << variant;
+        EXPECT_EQ(slurp(dir / "trace.jsonl"), trace_bytes) << mesh << " " << variant;
+      }
+    }
+  }
+}
+
 TEST(RunEndToEnd, CompressRemovesElements) {
   const fs::path dir = scratch("compress_count");
   RunOptions o;
