@@ -170,6 +170,7 @@ void full_undo_restores_the_input() {
   cfg.threshold =
       q.is_energy() ? *rc::gen::element(8.0, 20.0, 45.0) : *rc::gen::element(0.2, 0.5, 0.7);
   cfg.iterations = *rc::gen::inRange(1, 4);
+  cfg.check_rejection_memory = true;  // every remembered rejection is tried again
   Remesher<D> r(m, q, cfg);
   const int steps = *rc::gen::inRange(1, 6);
   for (int k = 0; k < steps; ++k) {
@@ -209,6 +210,7 @@ void improve_their_region() {
   RemeshConfig cfg;
   cfg.verify = VerifyMode::off;
   cfg.threshold = q.is_energy() ? *rc::gen::element(8.0, 20.0) : *rc::gen::element(0.5, 0.8);
+  cfg.check_rejection_memory = true;
   int checked = 0;
   // Each kept top-level operation reaches commit() as its pieces; the first piece's
   // journal mark (passed through its text) is where the operation began.

@@ -150,30 +150,44 @@ bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOp
     return true;
   } else {
     const auto& star = m.incident(v);
-    std::vector<std::pair<VId, EId>> around;  // (w, tet containing v and w)
+    thread_local std::vector<std::pair<VId, EId>> around;  // (w, tet containing v and w)
+    thread_local std::vector<std::uint8_t> reached;
+    thread_local std::vector<EId> todo;
+    around.clear();
     for (EId e : star)
       for (VId w : m.element(e))
         if (w > v) around.emplace_back(w, e);  // each edge once, from its smaller end
     std::sort(around.begin(), around.end());
+    reached.assign(around.size(), 0);
     for (std::size_t a = 0; a < around.size();) {
       std::size_t b = a;
       while (b < around.size() && around[b].first == around[a].first) ++b;
       const VId w = around[a].first;
-      auto in_fan = [&](EId f) {
-        return std::binary_search(around.begin() + a, around.begin() + b, std::make_pair(w, f));
-      };
-      std::vector<EId> fan = {around[a].second};
-      for (std::size_t k = 0; k < fan.size(); ++k) {
-        const EId e = fan[k];
+      // The tets around edge (v, w) are around[a, b), sorted: walk from the first one
+      // across the two facets of each that contain the edge.
+      std::size_t fan = 1;
+      reached[a] = 1;
+      todo.assign(1, around[a].second);
+      while (!todo.empty()) {
+        const EId e = todo.back();
+        todo.pop_back();
         const int lv = m.local_index(e, v), lw = m.local_index(e, w);
         for (int i = 0; i < 4; ++i) {  // the two facets opposite neither v nor w
           if (i == lv || i == lw) continue;
           const EId f = neighbor(e, i);
-          if (f != kNone && in_fan(f) && std::find(fan.begin(), fan.end(), f) == fan.end())
-            fan.push_back(f);
+          if (f == kNone) continue;
+          const auto it =
+              std::lower_bound(around.begin() + a, around.begin() + b, std::make_pair(w, f));
+          if (it == around.begin() + b || it->second != f) continue;
+          const std::size_t at = static_cast<std::size_t>(it - around.begin());
+          if (!reached[at]) {
+            reached[at] = 1;
+            ++fan;
+            todo.push_back(f);
+          }
         }
       }
-      if (fan.size() != b - a) {
+      if (fan != b - a) {
         Violation viol;
         viol.invariant = Invariant::I3_manifold;
         viol.kind = "edge_not_manifold";
@@ -181,8 +195,7 @@ bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOp
         for (std::size_t k = a; k < b; ++k) viol.elements.push_back(around[k].second);
         viol.message = "the " + std::to_string(b - a) + " tetrahedra around edge (" +
                        std::to_string(v) + ", " + std::to_string(w) + ") are not one fan: only " +
-                       std::to_string(fan.size()) +
-                       " are reachable through facets containing the edge";
+                       std::to_string(fan) + " are reachable through facets containing the edge";
         r.add(std::move(viol), opt.max_examples);
         return false;
       }
@@ -203,11 +216,18 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
                 CheckReport& r) {
   const auto& star = m.incident(v);
   if (star.empty()) return;
-  // Connectivity by a walk across facets containing v.
-  std::vector<EId> seen = {star[0]};
-  bool boundary = false;
-  for (std::size_t k = 0; k < seen.size(); ++k) {
-    const EId e = seen[k];
+  // Connectivity by a walk across facets containing v. The star is sorted, so an
+  // element's place in it is a binary search; `reached` marks the places walked to.
+  thread_local std::vector<std::uint8_t> reached;
+  thread_local std::vector<EId> todo;
+  reached.assign(star.size(), 0);
+  todo.assign(1, star[0]);
+  reached[0] = 1;
+  std::size_t count = 1;
+  bool boundary = false, foreign = false;
+  while (!todo.empty()) {
+    const EId e = todo.back();
+    todo.pop_back();
     const int lv = m.local_index(e, v);
     for (int i = 0; i <= D; ++i) {
       if (i == lv) continue;
@@ -216,17 +236,28 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
         boundary = true;
         continue;
       }
-      if (std::find(seen.begin(), seen.end(), f) == seen.end()) seen.push_back(f);
+      const auto it = std::lower_bound(star.begin(), star.end(), f);
+      if (it == star.end() || *it != f) {
+        foreign = true;  // a neighbour across a facet of v that does not contain v
+        continue;
+      }
+      const std::size_t at = static_cast<std::size_t>(it - star.begin());
+      if (!reached[at]) {
+        reached[at] = 1;
+        ++count;
+        todo.push_back(f);
+      }
     }
   }
-  if (seen.size() != star.size()) {
+  if (count != star.size() || foreign) {
+    const std::size_t seen_size = count;
     Violation viol;
     viol.invariant = Invariant::I3_manifold;
     viol.kind = "star_not_connected";
     viol.vertices = {v};
     viol.elements = to_ids(star);
     viol.message = "the star of vertex " + std::to_string(v) + " (" + std::to_string(star.size()) +
-                   " elements) falls into pieces: only " + std::to_string(seen.size()) +
+                   " elements) falls into pieces: only " + std::to_string(seen_size) +
                    " reachable through facets";
     r.add(std::move(viol), opt.max_examples);
     return;
@@ -259,11 +290,8 @@ template <int D>
 bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding) {
   // Only a star of positive elements is judged: a non-positive element is already a
   // violation of I1 / I2 of its own, and with one the winding says nothing new.
-  std::vector<int> sign(star.size());
-  for (std::size_t k = 0; k < star.size(); ++k) {
-    sign[k] = orientation_of(m, m.element(star[k]), sp);
-    if (sign[k] <= 0) return false;
-  }
+  for (EId e : star)
+    if (orientation_of(m, m.element(e), sp) <= 0) return false;
   // Try the centroids of the star elements in turn until one gives a generic ray.
   for (std::size_t t = 0; t < star.size(); ++t) {
     const Simplex<D>& s = m.element(star[t]);
@@ -274,7 +302,7 @@ bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space s
     // p must lie strictly inside element t (rounding may push it out of a tiny one).
     bool inside = true;
     for (int i = 0; i <= D && inside; ++i)
-      inside = orientation_replacing(m, s, sp, i, p.data()) == sign[t];
+      inside = orientation_replacing(m, s, sp, i, p.data()) > 0;
     if (!inside) continue;
     int count = 0;
     bool generic = true;
@@ -282,18 +310,22 @@ bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space s
       const Simplex<D>& q = m.element(star[k]);
       const int lv = m.local_index(star[k], v);
       // The ray v->p is in the cone of q at v iff every barycentric coordinate of p for
-      // a vertex other than v has the sign of q's orientation.
-      bool in_cone = true;
-      for (int i = 0; i <= D; ++i) {
+      // a vertex other than v is positive (q is positive). One negative coordinate puts
+      // p, and with it the whole ray, strictly outside the cone; a zero one with no
+      // negative one means the ray grazes the cone's boundary: try another p.
+      bool outside = false, grazes = false;
+      for (int i = 0; i <= D && !outside; ++i) {
         if (i == lv) continue;
         const int o = orientation_replacing(m, q, sp, i, p.data());
-        if (o == 0) {
-          generic = false;  // the ray grazes a cone boundary: try another p
-          break;
-        }
-        if (o != sign[k]) in_cone = false;
+        if (o < 0) outside = true;
+        if (o == 0) grazes = true;
       }
-      if (generic && in_cone) count += sign[k];
+      if (outside) continue;
+      if (grazes) {
+        generic = false;
+        break;
+      }
+      ++count;
     }
     if (generic) {
       winding = count;

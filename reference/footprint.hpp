@@ -118,4 +118,41 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
   return fp;
 }
 
+// The elements a journal range touched, as they are now: every alive element added in
+// the range, and every alive element containing a vertex that moved or that lost an
+// element in it. In one pass over the records, without building a footprint (a whole
+// remeshing step may hold many thousands of records). Sorted, without repeats.
+template <int D>
+std::vector<EId> elements_touched_since(const Mesh<D>& m, std::size_t begin) {
+  const auto& j = m.journal();
+  std::vector<EId> out;
+  std::vector<VId> vertices;
+  for (std::size_t k = begin; k < j.size(); ++k) {
+    const Record& r = j[k];
+    switch (r.kind) {
+      case RecordKind::add_element:
+        if (m.element_alive(r.id)) out.push_back(r.id);
+        break;
+      case RecordKind::remove_element: {
+        const double* p = j.payload(r);
+        for (int i = 0; i <= D; ++i) vertices.push_back(static_cast<VId>(p[i]));
+        break;
+      }
+      case RecordKind::set_world:
+      case RecordKind::set_material:
+        vertices.push_back(r.id);
+        break;
+      default:
+        break;
+    }
+  }
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  for (VId v : vertices)
+    if (m.vertex_alive(v)) out.insert(out.end(), m.incident(v).begin(), m.incident(v).end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 }  // namespace revmesh

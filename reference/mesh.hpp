@@ -82,6 +82,9 @@ class Mesh {
   bool is_boundary_facet(EId e, int i) const { return adjacency_[e][i] == kNone; }
   // True iff v lies on a boundary facet.
   bool is_boundary_vertex(VId v) const;
+  // The same for every vertex slot at once (1 on the boundary), in one pass over the
+  // elements' facets.
+  std::vector<std::uint8_t> boundary_vertex_flags() const;
   // Elements containing all of the given vertices (sorted by id): the two elements of a
   // facet, the ring of an edge, the star of a vertex.
   std::vector<EId> elements_containing(const VId* vs, int n) const;

@@ -98,6 +98,20 @@ bool Mesh<D>::is_boundary_vertex(VId v) const {
 }
 
 template <int D>
+std::vector<std::uint8_t> Mesh<D>::boundary_vertex_flags() const {
+  std::vector<std::uint8_t> flags(world_.size(), 0);
+  for (EId e = 0; e < element_slots(); ++e) {
+    if (!element_alive(e)) continue;
+    for (int i = 0; i < kVerts; ++i) {
+      if (adjacency_[e][i] != kNone) continue;
+      for (int k = 0; k < kVerts; ++k)
+        if (k != i) flags[elements_[e][k]] = 1;
+    }
+  }
+  return flags;
+}
+
+template <int D>
 std::vector<EId> Mesh<D>::elements_containing(const VId* vs, int n) const {
   std::vector<EId> out;
   if (n <= 0 || !vertex_alive(vs[0])) return out;
@@ -197,9 +211,16 @@ void Mesh<D>::unlink(EId e) {
   }
   for (int i = 0; i < kVerts; ++i) {
     const Facet<D> f = facet(e, i);
+    const EId g = adjacency_[e][i];
     adjacency_[e][i] = kNone;
-    // The facet's remaining elements: two of them become neighbours again (this only
-    // happens in broken inputs with three elements on one facet).
+    if (g != kNone) {
+      // A linked facet lies in exactly e and g: g is alone on it now.
+      adjacency_[g][local_opposite(g, f)] = kNone;
+      continue;
+    }
+    // A facet on the boundary, or in three or more elements: the facet's remaining
+    // elements; two of them become neighbours again (this only happens in broken inputs
+    // with three elements on one facet).
     EId others[3];
     int found = 0;
     for (EId g : incident_[fewest_incident(f)]) {

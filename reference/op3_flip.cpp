@@ -153,6 +153,8 @@ FaceConfig face_config(const Mesh<3>& m, VId a, VId b, VId c) {
   return q;
 }
 
+// The 2-3 flip's tets and their vertex order depend on the face's two tets, not on the
+// order in which a, b, c are given: its memory key sorts them.
 std::array<VId, 3> sorted3(VId a, VId b, VId c) {
   std::array<VId, 3> v = {a, b, c};
   std::sort(v.begin(), v.end());
@@ -225,7 +227,9 @@ Reason Remesher<3>::flip23(VId a, VId b, VId c) {
 
 template <>
 Reason Remesher<3>::remove_edge(VId a, VId b) {
-  const RejectionMemory::Key key{Op::edge_removal, {std::min(a, b), std::max(a, b), kNone}};
+  // (a, b) in this order: the ring's orientation, hence the vertex order of the new tets
+  // and the rounding of their goodness, follows it.
+  const RejectionMemory::Key key{Op::edge_removal, {a, b, kNone}};
   Reason why;
   if (recalled(key, why)) return why;
   const VId ab[2] = {a, b};

@@ -64,20 +64,24 @@ Reason Remesher<2>::can_flip_edge(VId a, VId b) const {
   if (ring.size() == 1) return Reason::boundary_edge;
   const FlipQuad q = find_quad(m_, a, b);
   if (q.t1 == kNone) return Reason::degenerate;
-  if (q.c == q.d || !m_.elements_around_edge(q.c, q.d).empty()) return Reason::link_condition;
+  if (q.c == q.d) return Reason::link_condition;
+  // The geometry first: it depends only on the two triangles (see flip_edge).
   if (!positive(m_, Space::world, a, q.d, q.c) || !positive(m_, Space::world, q.d, b, q.c))
     return Reason::not_convex;
   if (cfg_.control_mesh &&
       (!positive(m_, Space::material, a, q.d, q.c) || !positive(m_, Space::material, q.d, b, q.c)))
     return Reason::inverted_material;
+  const VId cd[2] = {q.c, q.d};
+  if (m_.any_element_containing(cd, 2)) return Reason::link_condition;
   return Reason::ok;
 }
 
 template <>
 Reason Remesher<2>::flip_edge(VId a, VId b) {
   // The verdict depends only on the two triangles on a-b, but for the link condition,
-  // which is never remembered (RejectionMemory).
-  const RejectionMemory::Key key{Op::flip, {std::min(a, b), std::max(a, b), kNone}};
+  // which is never remembered (RejectionMemory); and on the order of a and b, which
+  // orders the new triangles' vertices (and so the rounding of their quality).
+  const RejectionMemory::Key key{Op::flip, {a, b, kNone}};
   Reason why;
   if (recalled(key, why)) return why;
   return remembered(key, attempt(Op::flip, [&] {

@@ -145,10 +145,26 @@ void Remesher<D>::improve_element(EId t) {
   }
 }
 
+template <int D>
+typename Remesher<D>::BadList Remesher<D>::bad_elements() const {
+  BadList bad;
+  for (EId e = 0; e < m_.element_slots(); ++e) {
+    if (!m_.element_alive(e)) continue;
+    const double g = measure_.goodness(m_, e);
+    if (is_bad_goodness(g)) bad.emplace_back(g, e);
+  }
+  return bad;
+}
+
+template <int D>
+std::size_t Remesher<D>::remesh_step() {
+  return remesh_step(bad_elements());
+}
+
 // Algorithm 1: the bad elements, worst first; each one still bad when its turn comes
 // is improved.
 template <int D>
-std::size_t Remesher<D>::remesh_step() {
+std::size_t Remesher<D>::remesh_step(BadList bad) {
   // Inside the step only the remesher changes the mesh, so its rejection memory is valid
   // (the deformation before it has moved the world: forget the last step's).
   memory_.new_step();
@@ -157,14 +173,9 @@ std::size_t Remesher<D>::remesh_step() {
     bool& flag;
     ~Forget() { flag = false; }
   } forget{remembering_};
-  std::vector<std::pair<double, EId>> bad;
-  for (EId e = 0; e < m_.element_slots(); ++e) {
-    if (!m_.element_alive(e)) continue;
-    const double g = measure_.goodness(m_, e);
-    if (is_bad_goodness(g)) bad.emplace_back(g, e);
-  }
   std::sort(bad.begin(), bad.end());
   std::vector<Simplex<D>> originals;
+  originals.reserve(bad.size());
   for (const auto& [g, e] : bad) originals.push_back(m_.element(e));
   for (std::size_t k = 0; k < bad.size(); ++k) {
     const EId e = bad[k].second;

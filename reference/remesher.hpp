@@ -193,6 +193,11 @@ class Remesher {
   // Algorithm 1: improve every bad element, worst first. Returns the number of bad
   // elements found at the start.
   std::size_t remesh_step();
+  // The same, given the bad elements as (goodness, element), as bad_elements() finds them
+  // (a caller that has just evaluated every element need not do it twice).
+  using BadList = std::vector<std::pair<double, EId>>;
+  std::size_t remesh_step(BadList bad);
+  BadList bad_elements() const;
   // Algorithm 9.
   void improve_element(EId t);
 

@@ -4,14 +4,17 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "invariants/checker.hpp"
+#include "predicates/predicates.hpp"
 #include "reference/commands.hpp"
 #include "reference/convert.hpp"
 #include "reference/deform.hpp"
+#include "reference/footprint.hpp"
 #include "reference/generate.hpp"
 #include "reference/io.hpp"
 #include "reference/remesher.hpp"
@@ -95,7 +98,8 @@ class Driver {
             }};
   }
   void deform_step(int k);
-  bool check_step(int k, bool& injective);
+  QualitySummary evaluate(typename Remesher<D>::BadList* bad) const;
+  bool check_step(int k, std::size_t remesh_begin, bool& injective);
   void stats_row(int k, const char* phase, const QualitySummary& st, std::int64_t applied,
                  std::int64_t rejected, double seconds);
   void write_frame(int k);
@@ -114,6 +118,7 @@ class Driver {
   QualitySummary initial_, final_;
   std::int64_t steps_done_ = 0;
   std::string error_;
+  std::vector<std::uint8_t> boundary_;  // boundary vertex flags, for --move boundary
 };
 
 template <int D>
@@ -121,9 +126,10 @@ void Driver<D>::deform_step(int k) {
   const double t = static_cast<double>(k) / o_.steps;
   const std::size_t begin = m_.mark();
   const bool boundary_only = o_.move == "boundary";
+  if (boundary_only) boundary_ = m_.boundary_vertex_flags();
   for (VId v = 0; v < m_.vertex_slots(); ++v) {
     if (!m_.vertex_alive(v) || m_.incident(v).empty()) continue;
-    if (boundary_only && !m_.is_boundary_vertex(v)) continue;
+    if (boundary_only && !boundary_[v]) continue;
     const Point<D> w = phi_.of_vertex(v, m_.material(v), t);
     if (w != m_.world(v)) m_.set_world(v, w);
   }
@@ -131,12 +137,72 @@ void Driver<D>::deform_step(int k) {
     trace_ << trace_line<D>("deform", footprint_since(m_, begin), m_) << "\n";
 }
 
-// Whole-mesh check after a step. Returns false on a revmesh bug (with error_ set);
-// `injective` tells whether the world mesh is valid (I2).
+// One pass over the elements: the step's quality figures and its bad elements.
 template <int D>
-bool Driver<D>::check_step(int k, bool& injective) {
-  const CheckReport r = check_mesh(m_);
-  injective = true;
+QualitySummary Driver<D>::evaluate(typename Remesher<D>::BadList* bad) const {
+  QualitySummary st;
+  double worst_goodness = std::numeric_limits<double>::infinity(), sum = 0;
+  std::int64_t finite = 0;
+  for (EId e = 0; e < m_.element_slots(); ++e) {
+    if (!m_.element_alive(e)) continue;
+    ++st.elements;
+    const double v = measure_.value(m_, e);
+    const double g = measure_.goodness_of(v);
+    if (g < worst_goodness) {
+      worst_goodness = g;
+      st.worst = v;
+    }
+    if (std::isfinite(v)) sum += v, ++finite;
+    if (bad && remesher_.is_bad_goodness(g)) bad->emplace_back(g, e);
+  }
+  // Exact orientation, counted separately (a quality value's sign is exact already, but
+  // an energy is +inf for degenerate and inverted alike).
+  for (EId e = 0; e < m_.element_slots(); ++e)
+    if (m_.element_alive(e) && pred::orient<D>(m_.corners(Space::world, e).data()) <= 0)
+      ++st.nonpositive;
+  st.vertices = m_.num_vertices();
+  st.mean = finite ? sum / finite : 0.0;
+  return st;
+}
+
+// The check after a step. Returns false on a revmesh bug (with error_ set); `injective`
+// tells whether the world mesh is valid (I2 and world injectivity of interior stars).
+//
+// In full mode, and after the first and the last step, it is the whole-mesh check of
+// I1-I3 and the exact material measure of the whole mesh (I4). After the other steps it
+// checks everything that can have changed since the last full check, which passed:
+// - the deformation moved world positions only: every element's world orientation, and
+//   the world winding of every interior vertex's star;
+// - remeshing changed some elements: the complete local check (I1-I3, both spaces) of
+//   every element it touched and the stars of their vertices. Each kept operation was
+//   already checked to keep the exact measure of its region (I4), so the domain's
+//   measure is unchanged without summing it again.
+template <int D>
+bool Driver<D>::check_step(int k, std::size_t remesh_begin, bool& injective) {
+  const bool whole = o_.verify == "full" || k == 1 || k == o_.steps;
+  CheckReport r;
+  if (whole) {
+    r = check_mesh(m_);
+  } else {
+    for (EId e = 0; e < m_.element_slots(); ++e) {
+      if (!m_.element_alive(e)) continue;
+      const int o = pred::orient<D>(m_.corners(Space::world, e).data());
+      if (o <= 0) {
+        injective = false;
+        break;
+      }
+    }
+    if (injective) {
+      const std::vector<std::uint8_t> boundary = m_.boundary_vertex_flags();
+      for (VId v = 0; v < m_.vertex_slots() && injective; ++v) {
+        if (!m_.vertex_alive(v) || boundary[v] || m_.incident(v).empty()) continue;
+        int winding = 1;
+        if (star_winding(m_, v, m_.incident(v), Space::world, winding) && winding != 1)
+          injective = false;
+      }
+    }
+    r = check_local(m_, elements_touched_since(m_, remesh_begin));
+  }
   CheckReport bugs;
   for (const auto& v : r.violations) {
     const bool world_validity =
@@ -149,7 +215,7 @@ bool Driver<D>::check_step(int k, bool& injective) {
       bugs.add(v, 5);
     }
   }
-  if (o_.no_control_mesh == false && total_measure(m_, Space::material) != material_measure_) {
+  if (whole && !o_.no_control_mesh && total_measure(m_, Space::material) != material_measure_) {
     bugs.add({Invariant::I4_domain,
               "material_measure_changed",
               {},
@@ -213,17 +279,21 @@ RunOutcome Driver<D>::run() {
   for (int k = 1; k <= o_.steps; ++k) {
     auto t0 = Clock::now();
     deform_step(k);
-    stats_row(k, "deformed", summarize(m_, measure_), 0, 0, seconds_since(t0));
+    typename Remesher<D>::BadList bad;
+    const QualitySummary deformed = evaluate(&bad);
+    stats_row(k, "deformed", deformed, 0, 0, seconds_since(t0));
     t0 = Clock::now();
     const auto applied0 = remesher_.stats().applied(), rejected0 = remesher_.stats().rejected();
+    const std::size_t remesh_begin = m_.mark();
     try {
-      remesher_.remesh_step();
+      if (!bad.empty()) remesher_.remesh_step(std::move(bad));
     } catch (const InvariantViolation& e) {
       error_ = "step " + std::to_string(k) + ": " + e.what();
     }
     bool injective = true;
-    if (error_.empty()) check_step(k, injective);
-    const QualitySummary st = summarize(m_, measure_);
+    if (error_.empty()) check_step(k, remesh_begin, injective);
+    // Nothing changed if nothing was kept: the figures after the deformation stand.
+    const QualitySummary st = m_.mark() == remesh_begin ? deformed : evaluate(nullptr);
     stats_row(k, "remeshed", st, remesher_.stats().applied() - applied0,
               remesher_.stats().rejected() - rejected0, seconds_since(t0));
     if (!error_.empty()) {

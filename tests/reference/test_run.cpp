@@ -168,6 +168,25 @@ TEST(RunEndToEnd, RejectionMemoryChangesNothing) {
   }
 }
 
+// The same claim checked on a finer bar, where near-ties in the goodness of candidate
+// tets are common: every rejection recalled is tried again and must get the same
+// verdict. (It caught a key that ignored the order of an edge's ends: the ring's
+// orientation follows it, and with it the rounding of the new tets' goodness.)
+TEST(RunEndToEnd3D, RejectionMemoryCheckedOnAFinerBar) {
+  const fs::path dir = scratch("memory_fine");
+  BoxOptions b;
+  b.h = 0.125;
+  io::write_mesh((dir / "bar.vtu").string(), generate_box(b));
+  RunOptions o;
+  o.mesh = (dir / "bar.vtu").string();
+  o.frames = "none";
+  o.verify = "off";
+  o.check_rejection_memory = true;
+  o.out = (dir / "out").string();
+  o.quiet = true;
+  EXPECT_NO_THROW(run_driver(o));
+}
+
 TEST(RunEndToEnd, CompressRemovesElements) {
   const fs::path dir = scratch("compress_count");
   RunOptions o;
