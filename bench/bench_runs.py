@@ -130,8 +130,12 @@ class Bench:
                     threshold=threshold, summary=s, err=err.strip().splitlines()[-1:] or [""])
 
     def peer_run(self, medit, h):
-        code, cpu, rss, wall, err = timed([self.peer, medit, str(h)])
-        return dict(code=code, cpu=cpu, rss=rss, wall=wall)
+        p = subprocess.run(["/usr/bin/time", "-f", "%U %S %M", "-o", "/dev/stderr", "--quiet",
+                            self.peer, medit, str(h)], capture_output=True, text=True, check=True)
+        read_s, remesh_s, cells_in, cells_out = p.stdout.split()
+        user, system, rss_kb = p.stderr.strip().splitlines()[-1].split()
+        return dict(cpu=float(user) + float(system), remesh=float(remesh_s), read=float(read_s),
+                    cells_in=int(cells_in), cells_out=int(cells_out))
 
 
 def fmt_int(n):
@@ -190,16 +194,17 @@ def jobs(b):
 
 def peer(b, hs):
     print("\n## Peer: one CGAL `tetrahedral_isotropic_remeshing` iteration (target edge length h)\n")
-    print("| mesh | tets | CGAL CPU s | revmesh run CPU s (twist 180° / 100 steps) | ratio |")
-    print("|---|---|---|---|---|")
+    print("| mesh | tets | CGAL: cells out | CGAL CPU s (remeshing only) | revmesh run CPU s "
+          "(twist 180° / 100 steps) | ratio |")
+    print("|---|---|---|---|---|---|")
     cases = [(f"bar --h {h}", b.box_medit(h), h, ["--mesh", b.box(h)]) for h in hs]
     cases.append(("built-in bar", b.box_medit(0.25), 0.25, ["--mesh", "builtin:bar"]))
     cases.append(("gmsh bar (clmax 0.16)", b.gmsh_bar("mesh"), 0.16, ["--mesh", b.gmsh_bar()]))
     for name, medit, h, run_args in cases:
         p = b.peer_run(medit, h)
         r = b.run(f"peer_{name.replace(' ', '_')}", run_args)
-        print(f"| {name} | {fmt_int(r['tets_in'])} | {p['cpu']:.2f} | {r['cpu']:.2f} | "
-              f"{r['cpu'] / p['cpu']:.1f}× |", flush=True)
+        print(f"| {name} | {fmt_int(r['tets_in'])} | {fmt_int(p['cells_out'])} | {p['cpu']:.2f} "
+              f"({p['remesh']:.2f}) | {r['cpu']:.2f} | {r['cpu'] / p['cpu']:.1f}× |", flush=True)
 
 
 def idle(b, h):

@@ -177,15 +177,20 @@ void Mesh<D>::link(EId e) {
   }
   // An element with a repeated vertex (broken input) has no neighbours.
   if (has_repeated_vertex<D>(s)) return;
-  // Re-derive the adjacency of each facet of e from scratch: the facet's elements.
+  // Re-derive the adjacency of each facet of e from scratch: the facet's elements, found
+  // in the incidence list of its vertex with the fewest elements.
   for (int i = 0; i < kVerts; ++i) {
     const Facet<D> f = facet(e, i);
+    const VId w = fewest_incident(f);
     EId others[3];
     int found = 0;
-    for (EId g : incident_[fewest_incident(f)]) {
-      if (g == e || has_repeated_vertex<D>(elements_[g]) ||
-          !detail::contains_all<D>(elements_[g], f.data(), D))
-        continue;
+    for (EId g : incident_[w]) {
+      if (g == e) continue;
+      const Simplex<D>& t = elements_[g];
+      bool holds = true;  // g contains w; does it contain the facet's other vertices?
+      for (int k = 0; k < D && holds; ++k)
+        if (f[k] != w) holds = std::find(t.begin(), t.end(), f[k]) != t.end();
+      if (!holds || has_repeated_vertex<D>(t)) continue;
       if (found < 3) others[found] = g;
       ++found;
     }

@@ -6,7 +6,7 @@ packages=(
   libcgal-dev libgmp-dev libeigen3-dev zlib1g-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
-  gmsh tetgen python3-meshio python3-matplotlib python3-numpy
+  gmsh tetgen python3-meshio python3-matplotlib python3-numpy time
 )
 missing=()
 for p in "${packages[@]}"; do
