@@ -211,6 +211,10 @@ bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOp
 // exactly once. We count the winding exactly: pick a point p strictly inside one star
 // element, and count, with the sign of each element's orientation, the elements whose
 // cone at v contains the ray from v through p.
+template <int D>
+void check_winding(const Mesh<D>& m, VId v, const CheckOptions& opt, CheckReport& r,
+                   bool interior_known = false);
+
 template <int D, class NeighborFn>
 void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions& opt,
                 CheckReport& r) {
@@ -264,6 +268,16 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
   }
   if (!check_edge_fans<D>(m, v, neighbor, opt, r)) return;
   if (boundary) return;
+  check_winding<D>(m, v, opt, r, /*interior_known=*/true);
+}
+
+// The winding part of check_star: an interior vertex's star covers its neighbourhood
+// once, in each space asked for.
+template <int D>
+void check_winding(const Mesh<D>& m, VId v, const CheckOptions& opt, CheckReport& r,
+                   bool interior_known) {
+  const auto& star = m.incident(v);
+  if (star.empty() || (!interior_known && m.is_boundary_vertex(v))) return;
   for (Space sp : {Space::world, Space::material}) {
     if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
     int winding = 0;
@@ -518,15 +532,15 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
 // ---- local --------------------------------------------------------------------------
 
 template <int D>
-CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
-                        const CheckOptions& opt) {
+CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
+                         const std::vector<VId>& stars_changed, const std::vector<VId>& stars_moved,
+                         const CheckOptions& opt) {
   CheckReport r;
   std::vector<EId> es;
   for (EId e : elements)
     if (m.element_alive(e)) es.push_back(e);
   std::sort(es.begin(), es.end());
   es.erase(std::unique(es.begin(), es.end()), es.end());
-  std::vector<VId> verts;
   for (EId e : es) {
     const Simplex<D>& s = m.element(e);
     if (has_repeated_vertex<D>(s)) {
@@ -538,7 +552,6 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
       r.add(std::move(v), opt.max_examples);
       continue;
     }
-    for (VId w : s) verts.push_back(w);
     for (Space sp : {Space::world, Space::material}) {
       if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
       const int o = orientation_of(m, s, sp);
@@ -548,7 +561,9 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
     // Facets of e: the elements containing each one, from the incidence lists.
     for (int i = 0; i <= D; ++i) {
       const Facet<D> f = m.facet(e, i);
-      const auto holders = m.elements_containing(f.data(), D);
+      EId held[8];
+      const int n_holders = m.elements_containing(f.data(), D, held, 8);
+      const std::vector<EId> holders(held, held + std::min(n_holders, 8));
       if (std::find(holders.begin(), holders.end(), e) == holders.end()) {
         Violation v{Invariant::data_structure,
                     "incidence",
@@ -558,8 +573,8 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
         r.add(std::move(v), opt.max_examples);
         continue;
       }
-      if (holders.size() > 2) {
-        report_facet_group<D>(r, opt, f, holders);
+      if (n_holders > 2) {
+        report_facet_group<D>(r, opt, f, m.elements_containing(f.data(), D));
         continue;
       }
       const EId other = holders.size() == 2 ? (holders[0] == e ? holders[1] : holders[0]) : kNone;
@@ -586,19 +601,26 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
     }
   }
   if (!opt.manifold) return r;
+  std::vector<VId> verts;
+  for (VId v : stars_changed)
+    if (m.vertex_alive(v)) verts.push_back(v);
   std::sort(verts.begin(), verts.end());
   verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
-  // Boundary closedness around the touched vertices: the boundary facets of their stars.
-  std::vector<Facet<D>> boundary;
-  std::set<Facet<D>> seen;
+  // Boundary closedness around the touched vertices: the boundary facets of their stars
+  // (each once: sorted by its sorted key).
+  std::vector<std::pair<Facet<D>, Facet<D>>> keyed;  // (sorted key, facet)
   for (VId v : verts)
     for (EId e : m.incident(v))
       for (int i = 0; i <= D; ++i) {
         if (m.neighbor(e, i) != kNone || i == m.local_index(e, v)) continue;
         Facet<D> f = m.facet(e, i), key = f;
         std::sort(key.begin(), key.end());
-        if (seen.insert(key).second) boundary.push_back(f);
+        keyed.emplace_back(key, f);
       }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<Facet<D>> boundary;
+  for (std::size_t k = 0; k < keyed.size(); ++k)
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) boundary.push_back(keyed[k].second);
   // Only ridges through a touched vertex are complete in this partial list: every
   // boundary facet holding such a ridge lies in that vertex's star.
   CheckReport closed;
@@ -611,7 +633,25 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
   }
   auto neighbor = [&](EId e, int i) { return m.neighbor(e, i); };
   for (VId v : verts) check_star<D>(m, v, neighbor, opt, r);
+  // Stars whose elements are the same but some of whose vertices moved: only the winding
+  // (of an interior vertex) can have changed.
+  std::vector<VId> moved;
+  for (VId v : stars_moved)
+    if (m.vertex_alive(v) && !std::binary_search(verts.begin(), verts.end(), v)) moved.push_back(v);
+  std::sort(moved.begin(), moved.end());
+  moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
+  for (VId v : moved) check_winding<D>(m, v, opt, r);
   return r;
+}
+
+template <int D>
+CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
+                        const CheckOptions& opt) {
+  std::vector<VId> verts;
+  for (EId e : elements)
+    if (m.element_alive(e))
+      for (VId w : m.element(e)) verts.push_back(w);
+  return check_region(m, elements, verts, {}, opt);
 }
 
 // ---- one operation ------------------------------------------------------------------
@@ -797,7 +837,13 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   }
   // The local check, less its orientation verdicts: those were judged above (for world
   // elements with the rule for changed elements).
-  const CheckReport local = check_local(m, after_ids, opt);
+  // Stars that gained or lost elements are checked in full; stars that only moved (around
+  // the survivors' vertices), for their winding.
+  std::vector<VId> changed, moved;
+  for (const auto& s : fp.added) changed.insert(changed.end(), s.begin(), s.end());
+  for (const auto& s : fp.removed) changed.insert(changed.end(), s.begin(), s.end());
+  for (const auto& s : survivors) moved.insert(moved.end(), s.begin(), s.end());
+  const CheckReport local = check_region(m, after_ids, changed, moved, opt);
   CheckReport kept;
   for (const auto& v : local.violations)
     if (v.invariant != Invariant::I1_material && v.invariant != Invariant::I2_world)
@@ -814,13 +860,16 @@ pred::ExactMeasure total_measure(const Mesh<D>& m, Space s) {
   return sum;
 }
 
-#define REVMESH_INSTANTIATE(D)                                                 \
-  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);     \
-  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&, \
-                                      const CheckOptions&);                    \
-  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&, \
-                                          const CheckOptions&);                \
-  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);         \
+#define REVMESH_INSTANTIATE(D)                                                           \
+  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);               \
+  template CheckReport check_region<D>(const Mesh<D>&, const std::vector<EId>&,          \
+                                       const std::vector<VId>&, const std::vector<VId>&, \
+                                       const CheckOptions&);                             \
+  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&,           \
+                                      const CheckOptions&);                              \
+  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&,           \
+                                          const CheckOptions&);                          \
+  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                   \
   template bool star_winding<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, int&);
 REVMESH_INSTANTIATE(2)
 REVMESH_INSTANTIATE(3)

@@ -69,6 +69,16 @@ template <int D>
 CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
                         const CheckOptions& opt = {});
 
+// Check of a region given explicitly: `elements` (orientation; each facet in at most two
+// elements, adjacency, opposite orientations), the stars of `stars_changed` in full
+// (boundary closedness through the vertex, connectivity, edge fans, winding) and, for
+// `stars_moved` (stars whose elements are the same, some of their vertices moved), the
+// winding only. check_local is the case where every vertex of `elements` has changed.
+template <int D>
+CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
+                         const std::vector<VId>& stars_changed, const std::vector<VId>& stars_moved,
+                         const CheckOptions& opt = {});
+
 // Check of one operation, given its footprint on the mesh as it is now (after):
 // new and changed elements positive (I1 always; I2 for new elements, and no changed
 // element newly non-positive), exact measure of the changed region equal before and

@@ -118,41 +118,60 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
   return fp;
 }
 
-// The elements a journal range touched, as they are now: every alive element added in
-// the range, and every alive element containing a vertex that moved or that lost an
-// element in it. In one pass over the records, without building a footprint (a whole
-// remeshing step may hold many thousands of records). Sorted, without repeats.
+// What a journal range touched, as the mesh is now, for check_region: every alive
+// element added in the range or containing a vertex that moved; the vertices whose stars
+// gained or lost elements; the vertices whose stars only moved. In one pass over the
+// records, without building a footprint (a whole remeshing step may hold many thousands
+// of records). Each list sorted, without repeats.
 template <int D>
-std::vector<EId> elements_touched_since(const Mesh<D>& m, std::size_t begin) {
+struct Touched {
+  std::vector<EId> elements;
+  std::vector<VId> stars_changed, stars_moved;
+};
+
+template <int D>
+Touched<D> touched_since(const Mesh<D>& m, std::size_t begin) {
   const auto& j = m.journal();
-  std::vector<EId> out;
-  std::vector<VId> vertices;
+  Touched<D> t;
+  std::vector<VId> moved;
   for (std::size_t k = begin; k < j.size(); ++k) {
     const Record& r = j[k];
     switch (r.kind) {
       case RecordKind::add_element:
-        if (m.element_alive(r.id)) out.push_back(r.id);
+        if (m.element_alive(r.id)) {
+          t.elements.push_back(r.id);
+          for (VId v : m.element(r.id)) t.stars_changed.push_back(v);
+        }
         break;
       case RecordKind::remove_element: {
         const double* p = j.payload(r);
-        for (int i = 0; i <= D; ++i) vertices.push_back(static_cast<VId>(p[i]));
+        for (int i = 0; i <= D; ++i) t.stars_changed.push_back(static_cast<VId>(p[i]));
         break;
       }
       case RecordKind::set_world:
       case RecordKind::set_material:
-        vertices.push_back(r.id);
+        moved.push_back(r.id);
         break;
       default:
         break;
     }
   }
-  std::sort(vertices.begin(), vertices.end());
-  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-  for (VId v : vertices)
-    if (m.vertex_alive(v)) out.insert(out.end(), m.incident(v).begin(), m.incident(v).end());
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+  auto sort_unique = [](auto& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+  sort_unique(moved);
+  for (VId v : moved) {
+    if (!m.vertex_alive(v)) continue;
+    for (EId e : m.incident(v)) {
+      t.elements.push_back(e);
+      for (VId w : m.element(e)) t.stars_moved.push_back(w);
+    }
+  }
+  sort_unique(t.elements);
+  sort_unique(t.stars_changed);
+  sort_unique(t.stars_moved);
+  return t;
 }
 
 }  // namespace revmesh

@@ -83,15 +83,34 @@ double dirichlet_energy(const double* const* element, const double* const* refer
   return symmetric_dirichlet<D>(E * R.inverse());
 }
 
+// The reference is the regular simplex with the element's own measure, s R1 with R1 the
+// unit one and s^D = det E / det R1. With J = E (s R1)^-1:
+//   ||J||^2   = ||E R1^-1||^2 / s^2,
+//   ||J^-1||^2 = s^2 ||R1 E^-1||^2 = s^2 ||R1 adj E||^2 / det(E)^2.
+// R1^-1 is a constant; adj E is made of cross products (no general inverse needed). The
+// energy is evaluated several times per candidate element, so this is on the hot path.
 template <int D>
 double dirichlet_energy_regular(const double* const* element) {
   const auto E = edge_matrix<D>(element);
   const double det = E.determinant();
   if (!(det > 0)) return std::numeric_limits<double>::infinity();
-  const auto R1 = regular_edge_matrix<D>();
-  // Scale the unit regular simplex to the element's measure: det(s R1) = det E.
-  const double s = std::pow(det / R1.determinant(), 1.0 / D);
-  return symmetric_dirichlet<D>(E * (s * R1).inverse());
+  static const Eigen::Matrix<double, D, D> R1 = regular_edge_matrix<D>();
+  static const Eigen::Matrix<double, D, D> R1_inverse = R1.inverse();
+  static const double R1_det = R1.determinant();
+  Eigen::Matrix<double, D, D> adj;  // det(E) E^-1
+  if constexpr (D == 2) {
+    adj << E(1, 1), -E(0, 1), -E(1, 0), E(0, 0);
+  } else {
+    const Eigen::Vector3d e1 = E.col(0), e2 = E.col(1), e3 = E.col(2);
+    adj.row(0) = e2.cross(e3).transpose();
+    adj.row(1) = e3.cross(e1).transpose();
+    adj.row(2) = e1.cross(e2).transpose();
+  }
+  const double ratio = det / R1_det;
+  const double s2 = D == 2 ? ratio : std::cbrt(ratio) * std::cbrt(ratio);  // s^2
+  const double e =
+      (E * R1_inverse).squaredNorm() / s2 + s2 * (R1 * adj).squaredNorm() / (det * det) - 2.0 * D;
+  return std::isfinite(e) ? std::max(e, 0.0) : std::numeric_limits<double>::infinity();
 }
 
 template double dirichlet_energy<2>(const double* const*, const double* const*);

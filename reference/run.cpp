@@ -201,7 +201,8 @@ bool Driver<D>::check_step(int k, std::size_t remesh_begin, bool& injective) {
           injective = false;
       }
     }
-    r = check_local(m_, elements_touched_since(m_, remesh_begin));
+    const Touched<D> t = touched_since(m_, remesh_begin);
+    r = check_region(m_, t.elements, t.stars_changed, t.stars_moved);
   }
   CheckReport bugs;
   for (const auto& v : r.violations) {
