@@ -768,23 +768,6 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     if (!is_added[k] && pred::orient<D>(before_corners(s, Space::world).data()) <= 0) continue;
     add_orientation_violation(r, opt.max_examples, Space::world, ow, e, to_ids(s));
   }
-  // I4: exact measure of the region before equals after, in both spaces.
-  for (Space sp : {Space::world, Space::material}) {
-    pred::ExactMeasure before, after;
-    for (const auto& s : fp.removed) before.add_simplex<D>(before_corners(s, sp).data());
-    for (const auto& s : survivors) before.add_simplex<D>(before_corners(s, sp).data());
-    for (EId e : after_ids) after.add_simplex<D>(m.corners(sp, e).data());
-    if (before != after) {
-      Violation v{Invariant::I4_domain,
-                  std::string("measure_changed_") + space_name(sp),
-                  {},
-                  {},
-                  std::string("the operation changed the exact ") + space_name(sp) +
-                      " measure of its region from " + before.to_string() + " to " +
-                      after.to_string()};
-      r.add(std::move(v), opt.max_examples);
-    }
-  }
   // I4: boundary vertices never move.
   for (VId v : fp.moved)
     if (m.is_boundary_vertex(v)) {
@@ -805,6 +788,38 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   std::vector<std::pair<Facet<D>, int>> only_before, only_after;
   std::set_difference(rb.begin(), rb.end(), ab.begin(), ab.end(), std::back_inserter(only_before));
   std::set_difference(ab.begin(), ab.end(), rb.begin(), rb.end(), std::back_inserter(only_after));
+  // I4: exact measure of the region before equals after, in both spaces. The signed
+  // measure of a chain of simplices is a sum over its boundary facets alone (each facet's
+  // cone from the origin; interior facets cancel), so when the oriented boundary is the
+  // same before and after and none of its vertices moved, the two measures are equal
+  // exactly, and this is certified without summing. Otherwise the exact sums decide.
+  bool boundary_vertex_moved = false;
+  if (only_before.empty() && only_after.empty()) {
+    std::vector<VId> on_boundary;
+    for (const auto& [key, parity] : rb) on_boundary.insert(on_boundary.end(), key.begin(), key.end());
+    std::sort(on_boundary.begin(), on_boundary.end());
+    for (VId v : fp.moved)
+      boundary_vertex_moved =
+          boundary_vertex_moved || std::binary_search(on_boundary.begin(), on_boundary.end(), v);
+  }
+  const bool certified = only_before.empty() && only_after.empty() && !boundary_vertex_moved;
+  for (Space sp : {Space::world, Space::material}) {
+    if (certified) break;
+    pred::ExactMeasure before, after;
+    for (const auto& s : fp.removed) before.add_simplex<D>(before_corners(s, sp).data());
+    for (const auto& s : survivors) before.add_simplex<D>(before_corners(s, sp).data());
+    for (EId e : after_ids) after.add_simplex<D>(m.corners(sp, e).data());
+    if (before != after) {
+      Violation v{Invariant::I4_domain,
+                  std::string("measure_changed_") + space_name(sp),
+                  {},
+                  {},
+                  std::string("the operation changed the exact ") + space_name(sp) +
+                      " measure of its region from " + before.to_string() + " to " +
+                      after.to_string()};
+      r.add(std::move(v), opt.max_examples);
+    }
+  }
   std::vector<const double*> flat_world, flat_material;
   auto leftover_problem = [&](const Facet<D>& key, bool was_before) {
     // Such a facet must be on the mesh boundary: no element outside the region holds it.
