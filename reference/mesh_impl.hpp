@@ -78,13 +78,7 @@ Mesh<D> Mesh<D>::from_soup(std::vector<Point<D>> world, std::vector<Point<D>> ma
 
 template <int D>
 Facet<D> Mesh<D>::facet(EId e, int i) const {
-  const auto& s = elements_[e];
-  Facet<D> f;
-  for (int k = 0, j = 0; k < kVerts; ++k)
-    if (k != i) f[j++] = s[k];
-  // Moving vertex i to the end takes D-i transpositions; fix the parity with one swap.
-  if ((D - i) % 2 == 1) std::swap(f[0], f[1]);
-  return f;
+  return facet_of<D>(elements_[e], i);
 }
 
 template <int D>

@@ -18,14 +18,34 @@
 // Postcondition: same connectivity; every element of the star positive in both spaces
 //   and the worst one strictly better (judged by attempt()).
 // Inverse: moving v back (undone through the journal).
+//
+// The move is planned without touching the mesh (plan_smoothing), from v's star given as
+// simplices: the star as it is, or as an enclosing operation would leave it (a
+// contraction plans the smoothing of its kept vertex before it collapses anything). The
+// star is taken in a canonical order (its simplices sorted), so that the plan depends on
+// the star's elements and positions only, not on element ids.
 #include <algorithm>
 #include <limits>
 
 #include "predicates/chebyshev.hpp"
 #include "predicates/predicates.hpp"
+#include "reference/barycentric.hpp"
 #include "reference/remesher.hpp"
 
 namespace revmesh {
+
+namespace {
+
+// Corner pointers of simplex s in space sp, with vertex v at position at (if given).
+template <int D>
+std::array<const double*, D + 1> corners_with(const Mesh<D>& m, const Simplex<D>& s, Space sp,
+                                              VId v, const double* at) {
+  std::array<const double*, D + 1> p;
+  for (int i = 0; i <= D; ++i) p[i] = (s[i] == v && at) ? at : m.position(sp, s[i]).data();
+  return p;
+}
+
+}  // namespace
 
 template <int D>
 Reason Remesher<D>::can_smooth_vertex(VId v) const {
@@ -35,23 +55,32 @@ Reason Remesher<D>::can_smooth_vertex(VId v) const {
 }
 
 template <>
-bool Remesher<2>::smoothing_target(VId v, Point<2>& avg) const {
+bool Remesher<2>::smoothing_target(VId v, const std::vector<Simplex<2>>& star,
+                                   Point<2>& avg) const {
+  std::vector<VId> nb;
+  for (const auto& s : star)
+    for (VId w : s)
+      if (w != v) nb.push_back(w);
+  std::sort(nb.begin(), nb.end());
+  nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
   avg = {0, 0};
-  const auto nb = m_.vertex_neighbors(v);
   for (VId w : nb)
     for (int k = 0; k < 2; ++k) avg[k] += m_.world(w)[k] / nb.size();
   return !nb.empty();
 }
 
 template <>
-bool Remesher<3>::smoothing_target(VId v, Point<3>& centre) const {
+bool Remesher<3>::smoothing_target(VId v, const std::vector<Simplex<3>>& star,
+                                   Point<3>& centre) const {
   // Each face f opposite v, ordered so that (f, v) is positive, bounds the half-space
   // n_f·x >= n_f·f0 with n_f = (f1 - f0) x (f2 - f0): the side where v keeps its tet
   // positive.
-  std::vector<pred::HalfSpace<3>> h;
+  thread_local std::vector<pred::HalfSpace<3>> h;
+  h.clear();
   Point<3> lo = m_.world(v), hi = m_.world(v);
-  for (EId e : m_.incident(v)) {
-    const Facet<3> f = m_.facet(e, m_.local_index(e, v));
+  for (const auto& s : star) {
+    const int lv = static_cast<int>(std::find(s.begin(), s.end(), v) - s.begin());
+    const Facet<3> f = facet_of<3>(s, lv);
     const Point<3>&p0 = m_.world(f[0]), &p1 = m_.world(f[1]), &p2 = m_.world(f[2]);
     const double u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
     const double w[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
@@ -72,6 +101,71 @@ bool Remesher<3>::smoothing_target(VId v, Point<3>& centre) const {
 }
 
 template <int D>
+typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
+    VId v, std::vector<Simplex<D>> star) const {
+  std::sort(star.begin(), star.end());
+  SmoothingPlan plan;
+  Point<D> target;
+  if (!smoothing_target(v, star, target)) {
+    plan.reason = Reason::degenerate;
+    return plan;
+  }
+  plan.reason = Reason::outside_star;  // the most informative failure seen
+  const Point<D> x = m_.world(v);
+  bool found = false;
+  for (double s : {1.0, 0.5, 0.25, 0.125}) {
+    Point<D> world;
+    for (int k = 0; k < D; ++k) world[k] = x[k] + s * (target[k] - x[k]);
+    // The material position: through the star's world element (v where it is now) that
+    // contains the candidate.
+    Point<D> material{};
+    bool inside = false;
+    for (const auto& el : star) {
+      double lambda[D + 1];
+      if (!barycentric_in<D>(corners_with(m_, el, Space::world, v, nullptr).data(), world.data(),
+                             lambda))
+        continue;
+      for (int i = 0; i <= D; ++i)
+        for (int k = 0; k < D; ++k) material[k] += lambda[i] * m_.material(el[i])[k];
+      inside = true;
+      break;
+    }
+    if (!inside) continue;
+    bool valid = true;
+    double worst = std::numeric_limits<double>::infinity();
+    for (const auto& el : star) {
+      const auto w = corners_with(m_, el, Space::world, v, world.data());
+      const auto mat = corners_with(m_, el, Space::material, v, material.data());
+      if (pred::orient<D>(w.data()) <= 0) {
+        valid = false;
+        plan.reason = Reason::inverted_world;
+      } else if (cfg_.control_mesh && pred::orient<D>(mat.data()) <= 0) {
+        valid = false;
+        plan.reason = Reason::inverted_material;
+      }
+      if (!valid) break;
+      worst = std::min(worst, measure_.goodness_of(measure_.value_of(w.data(), mat.data())));
+    }
+    if (valid && worst > plan.worst) {
+      plan.world = world;
+      plan.material = material;
+      plan.worst = worst;
+      found = true;
+    }
+  }
+  if (found) plan.reason = Reason::ok;
+  return plan;
+}
+
+template <int D>
+std::vector<Simplex<D>> Remesher<D>::star_simplices(VId v) const {
+  std::vector<Simplex<D>> star;
+  star.reserve(m_.incident(v).size());
+  for (EId e : m_.incident(v)) star.push_back(m_.element(e));
+  return star;
+}
+
+template <int D>
 Reason Remesher<D>::smooth_vertex(VId v) {
   // Everything below depends only on v's star (RejectionMemory).
   const RejectionMemory::Key key{Op::smoothing, {v, kNone, kNone}};
@@ -82,57 +176,28 @@ Reason Remesher<D>::smooth_vertex(VId v) {
     note(Op::smoothing, why);
     return remembered(key, why);
   }
-  const std::vector<EId> star = m_.incident(v);
-  Point<D> target;
-  if (!smoothing_target(v, target)) {
-    note(Op::smoothing, Reason::degenerate);
-    return remembered(key, Reason::degenerate);
-  }
-  // Evaluate the candidates (each tried and rolled back), keep the best valid one.
-  double best = -std::numeric_limits<double>::infinity();
-  Point<D> best_world{}, best_material{};
-  bool found = false;
-  Reason why_not = Reason::outside_star;  // the most informative failure seen
-  const Point<D> x = m_.world(v);
-  for (double s : {1.0, 0.5, 0.25, 0.125}) {
-    Point<D> candidate;
-    for (int k = 0; k < D; ++k) candidate[k] = x[k] + s * (target[k] - x[k]);
-    Point<D> material;
-    if (!interpolate_material(star, candidate, material)) continue;
-    Transaction<Mesh<D>> probe(m_);
-    m_.set_world(v, candidate);
-    m_.set_material(v, material);
-    bool valid = true;
-    for (EId e : star) {
-      if (pred::orient<D>(m_.corners(Space::world, e).data()) <= 0) {
-        valid = false;
-        why_not = Reason::inverted_world;
-      } else if (cfg_.control_mesh && pred::orient<D>(m_.corners(Space::material, e).data()) <= 0) {
-        valid = false;
-        why_not = Reason::inverted_material;
-      }
-    }
-    const double worst = worst_goodness(star);
-    if (valid && worst > best) {
-      best = worst;
-      best_world = candidate;
-      best_material = material;
-      found = true;
-    }
-  }
-  if (!found) {
-    note(Op::smoothing, why_not);
-    return remembered(key, why_not);
+  const SmoothingPlan plan = plan_smoothing(v, star_simplices(v));
+  if (plan.reason != Reason::ok) {
+    note(Op::smoothing, plan.reason);
+    return remembered(key, plan.reason);
   }
   return remembered(key, attempt(Op::smoothing, [&] {
-                      m_.set_world(v, best_world);
-                      m_.set_material(v, best_material);
+                      m_.set_world(v, plan.world);
+                      m_.set_material(v, plan.material);
                       return Reason::ok;
                     }));
 }
 
 template Reason Remesher<2>::can_smooth_vertex(VId) const;
 template Reason Remesher<3>::can_smooth_vertex(VId) const;
+template
+    typename Remesher<2>::SmoothingPlan Remesher<2>::plan_smoothing(VId,
+                                                                    std::vector<Simplex<2>>) const;
+template
+    typename Remesher<3>::SmoothingPlan Remesher<3>::plan_smoothing(VId,
+                                                                    std::vector<Simplex<3>>) const;
+template std::vector<Simplex<2>> Remesher<2>::star_simplices(VId) const;
+template std::vector<Simplex<3>> Remesher<3>::star_simplices(VId) const;
 template Reason Remesher<2>::smooth_vertex(VId);
 template Reason Remesher<3>::smooth_vertex(VId);
 

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -239,6 +240,18 @@ class Remesher {
   // With nested_pieces, the nested operations it keeps are traced as pieces of their own.
   Reason attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pieces = false);
 
+  // A smoothing of v planned without touching the mesh (op_smooth.cpp), for v's star given
+  // as simplices (as it is, or as an enclosing operation would leave it): ok and the
+  // position it moves to, with the worst goodness of the star there; or why not.
+  struct SmoothingPlan {
+    Reason reason = Reason::degenerate;
+    Point<D> world{}, material{};
+    double worst = -std::numeric_limits<double>::infinity();
+  };
+  SmoothingPlan plan_smoothing(VId v, std::vector<Simplex<D>> star) const;
+  // The elements of v's star, as simplices.
+  std::vector<Simplex<D>> star_simplices(VId v) const;
+
   // Material position of a world point, by barycentric interpolation through the
   // element of `candidates` that contains it in world space (exact containment test).
   // Returns false if no candidate contains it.
@@ -257,8 +270,8 @@ class Remesher {
   void touch(const Footprint<D>& fp);
   void merge_touched(std::vector<EId>& A) const;
   // Where smooth_vertex() moves v: the average of its neighbours (2D) or the Chebyshev
-  // centre of its star (3D). False if there is none.
-  bool smoothing_target(VId v, Point<D>& target) const;
+  // centre of its star (3D), for the star given as simplices. False if there is none.
+  bool smoothing_target(VId v, const std::vector<Simplex<D>>& star, Point<D>& target) const;
 
   Mesh<D>& m_;
   Measure<D> measure_;

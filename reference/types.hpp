@@ -30,6 +30,22 @@ bool has_repeated_vertex(const Simplex<D>& s) {
   return false;
 }
 
+// The facet of simplex s opposite its local vertex i, ordered so that (facet..., s[i]) is
+// an even permutation of s: the facet followed by the vertex keeps s's orientation.
+template <int D>
+Facet<D> facet_of(const Simplex<D>& s, int i) {
+  Facet<D> f;
+  for (int k = 0, j = 0; k <= D; ++k)
+    if (k != i) f[j++] = s[k];
+  // Moving vertex i to the end takes D-i transpositions; fix the parity with one swap.
+  if ((D - i) % 2 == 1) {
+    const VId t = f[0];
+    f[0] = f[1];
+    f[1] = t;
+  }
+  return f;
+}
+
 inline const char* space_name(Space s) {
   return s == Space::world ? "world" : "material";
 }
