@@ -16,6 +16,7 @@
 // Postcondition: gone and the triangles on the edge are removed; same region.
 // Inverse: a vertex split (undone through the journal).
 #include <algorithm>
+#include <limits>
 
 #include "predicates/predicates.hpp"
 #include "reference/remesher.hpp"
@@ -63,6 +64,75 @@ Reason Remesher<2>::can_contract_edge(VId keep, VId gone) const {
   return Reason::ok;
 }
 
+// Whether a contraction can possibly be kept, decided before the mesh is touched. It ends
+// in one of two states: keep where it is (when the smoothing of keep is not kept), or keep
+// where its smoothing moves it (planned here exactly as the smoothing will plan it). If
+// the acceptance rule refuses both (a new tet not positive, or no strict improvement of
+// the worst one), the contraction is refused; otherwise it is built and attempt() judges
+// the state it really reaches (including what cannot be foreseen here: the stars'
+// winding).
+template <int D>
+Reason Remesher<D>::contraction_outlook(VId keep, VId gone) const {
+  const std::vector<Simplex<D>> removed = star_simplices(gone);
+  std::vector<Simplex<D>> reattached, kept_old;
+  for (Simplex<D> s : removed) {
+    if (std::find(s.begin(), s.end(), keep) != s.end()) continue;  // on the edge
+    std::replace(s.begin(), s.end(), gone, keep);
+    reattached.push_back(s);
+  }
+  for (EId e : m_.incident(keep)) {
+    const Simplex<D>& s = m_.element(e);
+    if (std::find(s.begin(), s.end(), gone) == s.end()) kept_old.push_back(s);
+  }
+  auto goodness = [&](const Simplex<D>& s, const double* keep_world, const double* keep_material) {
+    std::array<const double*, D + 1> w, mat;
+    for (int i = 0; i <= D; ++i) {
+      const bool k = s[i] == keep && keep_world;
+      w[i] = k ? keep_world : m_.world(s[i]).data();
+      mat[i] = k ? keep_material : m_.material(s[i]).data();
+    }
+    return measure_.goodness_of(measure_.value_of(w.data(), mat.data()));
+  };
+  double worst_removed = std::numeric_limits<double>::infinity();
+  for (const auto& s : removed)
+    worst_removed = std::min(worst_removed, goodness(s, nullptr, nullptr));
+  // Keep where it is: the re-attached elements, material space first.
+  Reason stay = Reason::ok;
+  if (cfg_.control_mesh)
+    for (const auto& s : reattached) {
+      std::array<const double*, D + 1> mat;
+      for (int i = 0; i <= D; ++i) mat[i] = m_.material(s[i]).data();
+      if (pred::orient<D>(mat.data()) <= 0) stay = Reason::inverted_material;
+    }
+  if (stay == Reason::ok)
+    for (const auto& s : reattached) {
+      std::array<const double*, D + 1> w;
+      for (int i = 0; i <= D; ++i) w[i] = m_.world(s[i]).data();
+      if (pred::orient<D>(w.data()) <= 0) stay = Reason::inverted_world;
+    }
+  if (stay == Reason::ok) {
+    double worst = std::numeric_limits<double>::infinity();
+    for (const auto& s : reattached) worst = std::min(worst, goodness(s, nullptr, nullptr));
+    if (!(worst > worst_removed)) stay = Reason::no_improvement;
+  }
+  if (stay == Reason::ok || m_.is_boundary_vertex(keep)) return stay;
+  // Keep where its smoothing would move it, if that smoothing would be kept (it must
+  // improve keep's new star on its own).
+  std::vector<Simplex<D>> star_after = kept_old;
+  star_after.insert(star_after.end(), reattached.begin(), reattached.end());
+  const SmoothingPlan plan = plan_smoothing(keep, star_after);
+  if (plan.reason != Reason::ok) return stay;
+  double worst_here = std::numeric_limits<double>::infinity();
+  for (const auto& s : star_after) worst_here = std::min(worst_here, goodness(s, nullptr, nullptr));
+  if (!(plan.worst > worst_here)) return stay;
+  // Then every element of the star is positive in both spaces (the plan's condition), and
+  // the worst must beat the removed elements and keep's old elements where they were.
+  double worst_before = worst_removed;
+  for (const auto& s : kept_old)
+    worst_before = std::min(worst_before, goodness(s, nullptr, nullptr));
+  return plan.worst > worst_before ? Reason::ok : Reason::no_improvement;
+}
+
 // The collapse itself is the same in 2D and 3D; only the precondition differs (the 3D
 // one is in op3_contract.cpp).
 template <int D>
@@ -71,11 +141,14 @@ Reason Remesher<D>::contract_edge(VId keep, VId gone) {
   const RejectionMemory::Key key{Op::contraction, {keep, gone, kNone}};
   Reason why;
   if (recalled(key, why)) return why;
+  why = can_contract_edge(keep, gone);
+  if (why == Reason::ok) why = contraction_outlook(keep, gone);
+  if (why != Reason::ok) {
+    note(Op::contraction, why);
+    return remembered(key, why);
+  }
   return remembered(key, attempt(Op::contraction, [&] {
-                      const Reason why = can_contract_edge(keep, gone);
-                      if (why != Reason::ok) return why;
-                      const std::vector<EId> star =
-                          m_.incident(gone);  // copy: the list changes below
+                      const std::vector<EId> star = m_.incident(gone);  // copy: changes below
                       std::vector<Simplex<D>> reattached;
                       for (EId e : star) {
                         Simplex<D> s = m_.element(e);
@@ -87,13 +160,15 @@ Reason Remesher<D>::contract_edge(VId keep, VId gone) {
                       }
                       for (const auto& s : reattached) m_.add_element(s);
                       m_.remove_vertex(gone);
-                      // Smoothing the kept vertex is part of the contraction; it is kept only if it
-                      // helps.
+                      // Smoothing the kept vertex is part of the contraction; it is kept
+                      // only if it helps.
                       if (!m_.is_boundary_vertex(keep)) smooth_vertex(keep);
                       return Reason::ok;
                     }));
 }
 
+template Reason Remesher<2>::contraction_outlook(VId, VId) const;
+template Reason Remesher<3>::contraction_outlook(VId, VId) const;
 template Reason Remesher<2>::contract_edge(VId, VId);
 template Reason Remesher<3>::contract_edge(VId, VId);
 

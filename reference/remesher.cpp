@@ -272,9 +272,15 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
   }
   // The change as plain data, judged and (in local mode) verified from the same copy.
   const Footprint<D> fp = footprint_since(m_, begin);
-  r = judge(fp);
-  note(op, r);
-  if (r != Reason::ok) return r;
+  // In local mode the verification of a top-level operation computes the winding of every
+  // star the change touched anyway (check_operation), so the acceptance rule takes its
+  // not_injective verdict from there instead of computing the same windings twice.
+  const bool checker_winds = cfg_.verify == VerifyMode::local && top_level;
+  r = judge(fp, !checker_winds);
+  if (r != Reason::ok) {
+    note(op, r);
+    return r;
+  }
   // A nested operation (the smoothing inside an insertion, say) sees its enclosing
   // operation half done; the enclosing one verifies the whole change when it ends.
   if (cfg_.verify != VerifyMode::off && top_level) {
@@ -284,19 +290,30 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
     // In full mode world elements left inverted by the deformation are not this
     // operation's fault; only what it could have caused counts.
     CheckReport relevant;
+    bool folds = false;  // a touched star winds other than once: a rejection, not a bug
     for (const auto& v : rep.violations) {
       if (cfg_.verify == VerifyMode::full && v.invariant == Invariant::I2_world) continue;
       if (cfg_.verify == VerifyMode::full && v.kind == "star_not_injective_world") continue;
       if (!cfg_.control_mesh &&
           (v.invariant == Invariant::I1_material || v.kind == "star_not_injective_material"))
         continue;
+      if (checker_winds &&
+          (v.kind == "star_not_injective_world" || v.kind == "star_not_injective_material")) {
+        folds = true;
+        continue;
+      }
       relevant.add(v, 5);
     }
     if (!relevant.ok())
       throw InvariantViolation(
           std::string("operation ") + op_name(op) + " broke an invariant:\n" + relevant.summary(),
           relevant);
+    if (folds) {
+      note(op, Reason::not_injective);
+      return Reason::not_injective;
+    }
   }
+  note(op, Reason::ok);
   tx.commit();
   close.kept = true;
   if (top_level) touch(fp);
@@ -313,7 +330,7 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
 
 // The acceptance rule, from the footprint of the change alone.
 template <int D>
-Reason Remesher<D>::judge(const Footprint<D>& fp) {
+Reason Remesher<D>::judge(const Footprint<D>& fp, bool windings) {
   std::vector<EId> after;
   for (const auto& s : fp.added) after.push_back(m_.find_element(s));
   const std::size_t n_added = after.size();
@@ -349,6 +366,8 @@ Reason Remesher<D>::judge(const Footprint<D>& fp) {
     worst_after = std::min(worst_after, measure_.goodness(m_, e));
   }
   if (!(worst_after > worst_before)) return Reason::no_improvement;
+  last_touched_ = after;
+  if (!windings) return Reason::ok;
   // Positive elements can still wrap twice around a vertex (when the deformation has
   // folded the world mesh): no star the change touches may end up doing that.
   std::vector<VId> verts;
@@ -365,7 +384,6 @@ Reason Remesher<D>::judge(const Footprint<D>& fp) {
         return Reason::not_injective;
     }
   }
-  last_touched_ = after;
   return Reason::ok;
 }
 
@@ -394,7 +412,7 @@ bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const
   template void Remesher<D>::touch(const Footprint<D>&);                                    \
   template void Remesher<D>::flush_piece(Open&);                                            \
   template Reason Remesher<D>::attempt(Op, FunctionRef<Reason()>, bool);                    \
-  template Reason Remesher<D>::judge(const Footprint<D>&);                                  \
+  template Reason Remesher<D>::judge(const Footprint<D>&, bool);                            \
   template bool Remesher<D>::interpolate_material(const std::vector<EId>&, const Point<D>&, \
                                                   Point<D>&) const;
 REVMESH_REMESHER_MEMBERS(2)

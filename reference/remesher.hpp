@@ -212,6 +212,8 @@ class Remesher {
   Reason can_flip_edge(VId a, VId b) const;
   Reason flip_edge(VId a, VId b);
   Reason can_contract_edge(VId keep, VId gone) const;
+  // Whether the contraction could be kept at all (op_contract.cpp), before building it.
+  Reason contraction_outlook(VId keep, VId gone) const;
   Reason contract_edge(VId keep, VId gone);
   Reason insert_vertex(EId t);
   Reason can_smooth_vertex(VId v) const;
@@ -259,7 +261,8 @@ class Remesher {
                             Point<D>& material) const;
 
  private:
-  Reason judge(const Footprint<D>& fp);
+  // The acceptance rule; `windings`: also the stars' winding (else the caller checks it).
+  Reason judge(const Footprint<D>& fp, bool windings = true);
   void note(Op op, Reason r);
   void in_pass(Pass pass, Reason r);
   // The rejection memory, consulted and fed only at top level: inside an operation the
