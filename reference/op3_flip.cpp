@@ -28,6 +28,7 @@
 // Boundary faces and edges are never flipped here (the SPEC's coplanar 2-2 / 4-4 flips
 // are not implemented; docs/decisions.md).
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 
 #include "predicates/predicates.hpp"
@@ -248,36 +249,64 @@ Reason Remesher<3>::remove_edge(VId a, VId b) {
   if (n > cfg_.max_ring) return refuse(Reason::ring_too_large);
   const std::vector<VId>& r = er.ring;
   const double worst_old = worst_of(m_, measure_, er.tets);
-  // The two new tets over ring triangle (i, k, j), i < k < j: (r_i, r_k, r_j, b) and
-  // (r_i, r_j, r_k, a). Its value is the worse of their goodnesses, or -inf if either is
-  // not positive (material space first, then world; the goodness only then).
+  // Ring triangle (i, k, j), i < k < j, gives the two new tets (r_i, r_k, r_j, b) and
+  // (r_i, r_j, r_k, a). First, cheap: which triangles have both tets positive (material
+  // space first, then world), and is there a triangulation made of such triangles at all
+  // (not_convex if not)? Then, Klincsek's dynamic programme on the worst goodness, with
+  // the goodness evaluated only for positive triangles, and a triangle no better than the
+  // worst old tet counted as useless (-inf): it cannot be part of an improving
+  // triangulation, so the triangulation chosen is the same.
   const double kNo = -std::numeric_limits<double>::infinity();
-  auto triangle = [&](int i, int k, int j) {
-    const std::array<VId, 4> below = {r[i], r[k], r[j], b}, above = {r[i], r[j], r[k], a};
-    if (cfg_.control_mesh && (orientation(m_, Space::material, below) <= 0 ||
-                              orientation(m_, Space::material, above) <= 0))
-      return kNo;
-    if (orientation(m_, Space::world, below) <= 0 || orientation(m_, Space::world, above) <= 0)
-      return kNo;
-    return std::min(goodness_of(m_, measure_, below), goodness_of(m_, measure_, above));
-  };
-  // Klincsek's dynamic programme: best(i, j) is the best worst-goodness over
-  // triangulations of the sub-polygon r_i .. r_j, split(i, j) the apex achieving it.
-  // A triangulation with a tet that is not positive is worth -inf.
+  const std::size_t nn = static_cast<std::size_t>(n);
+  auto at3 = [nn](int i, int k, int j) { return (static_cast<std::size_t>(i) * nn + k) * nn + j; };
+  auto at2 = [nn](int i, int j) { return static_cast<std::size_t>(i) * nn + j; };
+  thread_local std::vector<std::uint8_t> positive;  // per triangle (i, k, j)
+  thread_local std::vector<std::uint8_t> feasible;  // per sub-polygon (i, j)
   thread_local std::vector<double> best_buf;
   thread_local std::vector<int> split_buf;
-  best_buf.assign(static_cast<std::size_t>(n) * n, kNo);
-  split_buf.assign(static_cast<std::size_t>(n) * n, -1);
-  auto best = [&](int i, int j) -> double& {
-    return best_buf[static_cast<std::size_t>(i) * n + j];
+  positive.assign(nn * nn * nn, 0);
+  feasible.assign(nn * nn, 0);
+  auto tets_of = [&](int i, int k, int j, std::array<VId, 4>& below, std::array<VId, 4>& above) {
+    below = {r[i], r[k], r[j], b};
+    above = {r[i], r[j], r[k], a};
   };
-  auto split = [&](int i, int j) -> int& { return split_buf[static_cast<std::size_t>(i) * n + j]; };
+  for (int i = 0; i + 1 < n; ++i) feasible[at2(i, i + 1)] = 1;
+  for (int len = 2; len < n; ++len)
+    for (int i = 0; i + len < n; ++i) {
+      const int j = i + len;
+      for (int k = i + 1; k < j; ++k) {
+        if (!feasible[at2(i, k)] || !feasible[at2(k, j)]) continue;
+        std::array<VId, 4> below, above;
+        tets_of(i, k, j, below, above);
+        const bool ok = (!cfg_.control_mesh || (orientation(m_, Space::material, below) > 0 &&
+                                                orientation(m_, Space::material, above) > 0)) &&
+                        orientation(m_, Space::world, below) > 0 &&
+                        orientation(m_, Space::world, above) > 0;
+        positive[at3(i, k, j)] = ok;
+        if (ok) feasible[at2(i, j)] = 1;
+      }
+    }
+  if (!feasible[at2(0, n - 1)]) return refuse(Reason::not_convex);
+  // best(i, j): the best worst-goodness over useful triangulations of r_i .. r_j;
+  // split(i, j): the apex achieving it.
+  best_buf.assign(nn * nn, kNo);
+  split_buf.assign(nn * nn, -1);
+  auto best = [&](int i, int j) -> double& { return best_buf[at2(i, j)]; };
+  auto split = [&](int i, int j) -> int& { return split_buf[at2(i, j)]; };
+  auto triangle = [&](int i, int k, int j) {
+    std::array<VId, 4> below, above;
+    tets_of(i, k, j, below, above);
+    const double g1 = goodness_of(m_, measure_, below);
+    if (!(g1 > worst_old)) return kNo;
+    const double g2 = goodness_of(m_, measure_, above);
+    return g2 > worst_old ? std::min(g1, g2) : kNo;
+  };
   for (int i = 0; i + 1 < n; ++i) best(i, i + 1) = std::numeric_limits<double>::infinity();
   for (int len = 2; len < n; ++len)
     for (int i = 0; i + len < n; ++i) {
       const int j = i + len;
       for (int k = i + 1; k < j; ++k) {
-        if (best(i, k) == kNo || best(k, j) == kNo) continue;  // no sub-triangulation
+        if (best(i, k) == kNo || best(k, j) == kNo || !positive[at3(i, k, j)]) continue;
         const double g = std::min({best(i, k), best(k, j), triangle(i, k, j)});
         if (g > best(i, j)) {
           best(i, j) = g;
@@ -285,7 +314,6 @@ Reason Remesher<3>::remove_edge(VId a, VId b) {
         }
       }
     }
-  if (split(0, n - 1) < 0) return refuse(Reason::not_convex);
   if (!(best(0, n - 1) > worst_old)) return refuse(Reason::no_improvement);
   std::vector<std::array<int, 3>> tris;
   std::vector<std::pair<int, int>> todo = {{0, n - 1}};
