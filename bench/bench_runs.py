@@ -132,7 +132,8 @@ class Bench:
     def peer_run(self, medit, h):
         p = subprocess.run(["/usr/bin/time", "-f", "%U %S %M", "-o", "/dev/stderr", "--quiet",
                             self.peer, medit, str(h)], capture_output=True, text=True, check=True)
-        read_s, remesh_s, cells_in, cells_out = p.stdout.split()
+        # (CGAL's reader chats on stdout; the peer's figures are its last line.)
+        read_s, remesh_s, cells_in, cells_out = p.stdout.strip().splitlines()[-1].split()
         user, system, rss_kb = p.stderr.strip().splitlines()[-1].split()
         return dict(cpu=float(user) + float(system), remesh=float(remesh_s), read=float(read_s),
                     cells_in=int(cells_in), cells_out=int(cells_out))
