@@ -15,6 +15,7 @@ endif()
 option(REVMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(REVMESH_BENCH "Build the benchmarks" ON)
 option(REVMESH_LIBFUZZER "Build libFuzzer harnesses (needs clang)" OFF)
+option(REVMESH_VIEWER "Build the trace viewer's page into revmesh (needs Node.js >= 18 and npm)" ON)
 
 # Reproducible floating point: no FMA contraction, no fast-math, no -march=native.
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
@@ -40,6 +41,7 @@ pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 add_subdirectory(predicates)
 add_subdirectory(reference)
 add_subdirectory(invariants)
+add_subdirectory(viewer)
 include(cmake/install.cmake)
 
 if(BUILD_TESTING)

@@ -8,7 +8,8 @@ target_link_libraries(revmesh_core PUBLIC revmesh_predicates Eigen3::Eigen PRIVA
 set_target_properties(revmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The revmesh command.
-add_executable(revmesh cli.cpp cmd_check.cpp cmd_generate.cpp experiment.cpp cmd_replay.cpp)
+add_executable(revmesh cli.cpp cmd_check.cpp cmd_generate.cpp experiment.cpp cmd_replay.cpp
+  cmd_view.cpp)
 # Where `revmesh experiment` finds scripts/plot_experiment.py (REVMESH_SCRIPTS overrides).
 target_compile_definitions(revmesh PRIVATE REVMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI11

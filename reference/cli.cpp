@@ -5,6 +5,7 @@
 #include "reference/commands.hpp"
 #include "reference/replay.hpp"
 #include "reference/run.hpp"
+#include "reference/view.hpp"
 
 int main(int argc, char** argv) {
   using namespace revmesh;
@@ -70,6 +71,9 @@ int main(int argc, char** argv) {
   r->add_option("--frames", run.frames, "all (default), none, or every K-th step");
   r->add_option("--out", run.out, "output directory (default out/run)");
   r->add_flag("--quiet", run.quiet, "no progress lines");
+  r->add_flag("--view", run.view,
+              "also write DIR/view.html, the trace viewer of the run (trace: --trace, else "
+              "DIR/trace.jsonl)");
 
   std::string experiment, experiment_out;
   auto* x = app.add_subcommand("experiment", "re-run one of the thesis's experiments");
@@ -87,6 +91,20 @@ int main(int argc, char** argv) {
               "undo every line at the end and compare with the start bit-for-bit");
   p->add_flag("--json", replay.json, "machine-readable report");
 
+  ViewArgs view;
+  auto* v = app.add_subcommand("view", "write a trace viewer: one self-contained HTML page");
+  v->add_option("--mesh", view.mesh, "the mesh the trace starts from")->required();
+  v->add_option("--trace", view.trace, "JSON Lines trace (SPEC section 8)")->required();
+  v->add_option("-o,--out", view.out, "the page to write (.html)")->required();
+  v->add_option("--metric", view.metric,
+                "colouring it opens with: quality (2D default) or dirichlet")
+      ->check(CLI::IsMember({"quality", "dirichlet"}));
+  v->add_option("--threshold", view.threshold, "marked on the legend (default 0.5 / 45)");
+  v->add_option("--dirichlet-reference", view.dirichlet_reference, "regular (default) or rest")
+      ->check(CLI::IsMember({"regular", "rest"}));
+  v->add_option("--tet-harmonic", view.tet_harmonic, "inverse-square (default) or plain")
+      ->check(CLI::IsMember({"inverse-square", "plain"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -98,7 +116,11 @@ int main(int argc, char** argv) {
   auto dispatch = [&]() -> int {
     if (c->parsed()) return cmd_check(check);
     if (g->parsed()) return cmd_generate(gen);
-    if (r->parsed()) return cmd_run(run);
+    if (r->parsed()) {
+      if (run.view && run.trace.empty()) run.trace = run.out + "/trace.jsonl";
+      return run.view ? view_after_run(run, cmd_run(run)) : cmd_run(run);
+    }
+    if (v->parsed()) return cmd_view(view);
     if (x->parsed()) return cmd_experiment(experiment, experiment_out);
     if (p->parsed()) return cmd_replay(replay);
     return kExitUsage;

@@ -25,6 +25,9 @@ struct Footprint {
   std::vector<VId> new_vertices;    // created in the range and alive after
   std::vector<VId> moved;           // alive before and after, some position changed
   std::vector<VId> removed_vertices;
+  // The slots of `removed` and `added`, in the same order (an added element may reuse a
+  // slot the range freed).
+  std::vector<EId> removed_ids, added_ids;
   // Positions before the range of every moved or removed vertex.
   std::map<VId, VertexState> before;
 
@@ -86,6 +89,7 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
           Simplex<D> s;
           for (int i = 0; i <= D; ++i) s[i] = static_cast<VId>(p[i]);
           fp.removed.push_back(s);
+          fp.removed_ids.push_back(r.id);
         }
         break;
       case RecordKind::add_vertex:
@@ -100,6 +104,7 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
     }
   }
   for (EId e : added_ids) fp.added.push_back(m.element(e));
+  fp.added_ids = added_ids;
   fp.new_vertices = new_ids;
   // Created vertices have no "before"; a removed-then-recreated slot is both.
   for (VId v : new_ids) {

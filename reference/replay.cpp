@@ -489,8 +489,17 @@ ReplayLine judge_line(const Mesh<D>& m, const TraceLine<D>& t, std::size_t mark,
   return r;
 }
 
+// Judges one line; `observe` (if set) sees the verdict with the line still applied.
 template <int D>
-ReplayLine replay_line(Mesh<D>& m, const std::string& text, const ReplayOptions& opt) {
+ReplayLine replay_line(Mesh<D>& m, const std::string& text, std::size_t line,
+                       const ReplayOptions& opt, const ReplayObserver<D>& observe) {
+  const std::size_t mark = m.mark();
+  auto verdict = [&](ReplayLine r, const std::string& op) {
+    r.op = op;
+    r.line = line;
+    if (observe) observe(r, m, mark);
+    return r;
+  };
   TraceLine<D> t;
   try {
     t = read_line<D>(text);
@@ -498,18 +507,13 @@ ReplayLine replay_line(Mesh<D>& m, const std::string& text, const ReplayOptions&
   } catch (const Unreadable& e) {
     ReplayLine r;
     r.ok = false;
-    r.op = t.op;
     r.invariant = "unreadable";
     r.kind = "unreadable";
     r.message = e.what();
-    return r;
+    return verdict(r, t.op);
   }
   const bool deform = t.op == "deform";
-  if (auto bad = check_removed(m, t)) {
-    bad->op = t.op;
-    return *bad;
-  }
-  const std::size_t mark = m.mark();
+  if (auto bad = check_removed(m, t)) return verdict(*bad, t.op);
   std::vector<VId> orphans;
   std::optional<ReplayLine> bad = apply_line(m, t, deform, orphans);
   // Vertices of removed elements now in no element die (revmesh does the same); their
@@ -524,20 +528,23 @@ ReplayLine replay_line(Mesh<D>& m, const std::string& text, const ReplayOptions&
                       [&](const Simplex<D>& s) { return holds<D>(s, nv.id); }))
         died.push_back(nv.id);
     bad = judge_line(m, t, mark, died, opt);
-    if (bad->ok) {
-      bad->op = t.op;
-      return *bad;
-    }
+    if (bad->ok) return verdict(*bad, t.op);
   }
+  const ReplayLine r = verdict(*bad, t.op);
   m.undo_to(mark);  // a failing line leaves no trace
-  bad->op = t.op;
-  return *bad;
+  return r;
 }
 
 }  // namespace
 
 template <int D>
 ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt) {
+  return replay<D>(m, trace, opt, ReplayObserver<D>());
+}
+
+template <int D>
+ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt,
+                    const ReplayObserver<D>& observe) {
   ReplayReport rep;
   rep.dimension = D;
   if (opt.check_start) {
@@ -561,9 +568,7 @@ ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt) {
     ++rep.lines_read;
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (text.find_first_not_of(" \t") == std::string::npos) continue;  // blank line
-    ReplayLine r = replay_line(m, text, opt);
-    r.line = rep.lines_read;
-    rep.results.push_back(std::move(r));
+    rep.results.push_back(replay_line(m, text, rep.lines_read, opt, observe));
     if (!rep.results.back().ok) {
       rep.first_failure = rep.results.size() - 1;
       break;
@@ -612,5 +617,9 @@ ReplayReport replay_files(const std::string& mesh_path, const std::string& trace
 
 template ReplayReport replay<2>(Mesh<2>&, std::istream&, const ReplayOptions&);
 template ReplayReport replay<3>(Mesh<3>&, std::istream&, const ReplayOptions&);
+template ReplayReport replay<2>(Mesh<2>&, std::istream&, const ReplayOptions&,
+                                const ReplayObserver<2>&);
+template ReplayReport replay<3>(Mesh<3>&, std::istream&, const ReplayOptions&,
+                                const ReplayObserver<3>&);
 
 }  // namespace revmesh

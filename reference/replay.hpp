@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <optional>
 #include <string>
@@ -73,6 +74,18 @@ struct ReplayReport {
 // last valid line, or the start again with reverse). Never throws for bad traces.
 template <int D>
 ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt = {});
+
+// Sees every judged line, valid or not, right after its verdict: `m` is the mesh with the
+// line applied (a failing line is shown before it is undone; one that failed before
+// anything was applied, e.g. no_such_element or unreadable, leaves m as it was) and
+// footprint_since(m, mark) is what the line did. The trace viewer (reference/cmd_view.cpp)
+// draws each line from this.
+template <int D>
+using ReplayObserver =
+    std::function<void(const ReplayLine& verdict, const Mesh<D>& m, std::size_t mark)>;
+template <int D>
+ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt,
+                    const ReplayObserver<D>& observe);
 
 // Reads the mesh (any format io::read_mesh knows) and the trace file and replays.
 // Unreadable files become an unreadable failure at line 0 (exit 2), never an exception.

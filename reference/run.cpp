@@ -325,17 +325,17 @@ RunOutcome run_dim(const RunOptions& o, io::RawMesh raw) {
 
 }  // namespace
 
+io::RawMesh run_input_mesh(const std::string& mesh) {
+  if (mesh.empty() || mesh == "builtin:bar")
+    return generate_box(BoxOptions{});  // the thesis's bar, 1 x 1 x 3, h 0.25
+  if (mesh == "builtin:rect") return generate_rect(RectOptions{});  // 2 x 1, h 0.2
+  return io::read_mesh(mesh);
+}
+
 RunOutcome run_driver(const RunOptions& in) {
   RunOptions o = in;
-  io::RawMesh raw;
   if (o.mesh.empty()) o.mesh = "builtin:bar";  // the name summary.json and errors show
-  if (o.mesh == "builtin:bar") {
-    raw = generate_box(BoxOptions{});  // the thesis's bar, 1 x 1 x 3, h 0.25
-  } else if (o.mesh == "builtin:rect") {
-    raw = generate_rect(RectOptions{});  // the thesis's rectangle, 2 x 1, h 0.2
-  } else {
-    raw = io::read_mesh(o.mesh);
-  }
+  io::RawMesh raw = run_input_mesh(o.mesh);
   const int D = raw.dim;
   if (o.deform.empty()) o.deform = D == 2 ? "stretch" : "twist";
   if (o.metric.empty()) o.metric = D == 2 ? "quality" : "dirichlet";

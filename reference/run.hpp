@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "reference/io.hpp"
+
 namespace revmesh {
 
 struct RunOptions {
@@ -27,6 +29,7 @@ struct RunOptions {
   std::string frames = "all";  // all | none | K
   std::string out = "out/run";
   bool quiet = false;
+  bool view = false;  // then DIR/view.html of the run's trace (cli.cpp, reference/view.hpp)
 };
 
 // Returns the exit code (see commands.hpp).
@@ -39,5 +42,8 @@ struct RunOutcome {
   std::int64_t steps_with_inverted = 0;
 };
 RunOutcome run_driver(const RunOptions& o);
+
+// The mesh a run starts from: builtin:bar (also for ""), builtin:rect, or a mesh file.
+io::RawMesh run_input_mesh(const std::string& mesh);
 
 }  // namespace revmesh
