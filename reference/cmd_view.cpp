@@ -46,15 +46,22 @@ void put_int(std::string& out, long long x) {
 void put_double(std::string& out, double x) {
   out += io::format_double(x);
 }
-// An element value, for colours and the page's text: rounded to float, and null for a
-// value that is not finite (an inverted element's energy is +inf).
+// A position as the page draws it: WebGL draws in single precision, so the nearest float
+// (shortest form) is all the page can use, and half as long as the double.
+void put_coordinate(std::string& out, double x) {
+  char b[32];
+  out.append(b, std::to_chars(b, b + sizeof b, static_cast<float>(x)).ptr);
+}
+// An element value, for colours and the page's text: 4 significant digits (the page
+// shows no more; a page of a 100k-tet mesh is a third smaller than with round-trip
+// digits), and null for a value that is not finite (an inverted element's energy is +inf).
 void put_value(std::string& out, double x) {
   if (!std::isfinite(x)) {
     out += "null";
     return;
   }
   char b[32];
-  out.append(b, std::to_chars(b, b + sizeof b, static_cast<float>(x)).ptr);
+  out.append(b, std::to_chars(b, b + sizeof b, x, std::chars_format::general, 4).ptr);
 }
 template <class T, class F>
 void put_array(std::string& out, const T& xs, F put) {
@@ -92,9 +99,9 @@ class Collector {
     std::vector<double> w, mat;
     for (VId v = 0; v < m.vertex_slots(); ++v)
       for (int k = 0; k < D; ++k) w.push_back(m.world(v)[k]), mat.push_back(m.material(v)[k]);
-    put_array(out, w, put_double);
+    put_array(out, w, put_coordinate);
     out += ",\"material\":";
-    put_array(out, mat, put_double);
+    put_array(out, mat, put_coordinate);
     std::vector<long long> el, adj;
     std::vector<double> q, e;
     for (EId i = 0; i < m.element_slots(); ++i) {
@@ -155,8 +162,8 @@ class Collector {
       for (std::size_t i = 0; i < ids.size(); ++i) {
         if (i) o += ',';
         put_int(o, ids[i]);
-        for (int k = 0; k < D; ++k) o += ',', put_double(o, m.world(ids[i])[k]);
-        for (int k = 0; k < D; ++k) o += ',', put_double(o, m.material(ids[i])[k]);
+        for (int k = 0; k < D; ++k) o += ',', put_coordinate(o, m.world(ids[i])[k]);
+        for (int k = 0; k < D; ++k) o += ',', put_coordinate(o, m.material(ids[i])[k]);
       }
       return o + "]";
     };

@@ -7,11 +7,18 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
   gmsh tetgen python3-meshio python3-matplotlib python3-numpy
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# The trace viewer (viewer/, docs/viewer.md) is built with Node.js >= 18 and npm; the build
+# runs `npm ci` itself. Debian's nodejs, unless a node is already there; Debian's npm only
+# if no npm came with it (a nodejs from elsewhere may bundle its own, which Debian's
+# npm package would conflict with).
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update

@@ -52,3 +52,21 @@ set_tests_properties(interop_run_gmsh_box PROPERTIES LABELS interop TIMEOUT 600)
 # and refined across tools, judged by revmesh check and the independent checker.
 add_test(NAME interop_differential COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/differential.sh $<TARGET_FILE:revmesh> ${CMAKE_CURRENT_BINARY_DIR}/differential)
 set_tests_properties(interop_differential PROPERTIES LABELS interop TIMEOUT 600)
+
+# The trace viewer: its data and `revmesh view` (unit), and the page in headless Chromium
+# driven by puppeteer-core (label browser, in the default run; tests/viewer/browser_test.mjs
+# keeps each case's traces, page and screenshot.png under build/tests/viewer/CASE).
+revmesh_test(test_view unit reference/test_view.cpp ${PROJECT_SOURCE_DIR}/reference/cmd_view.cpp)
+target_link_libraries(test_view PRIVATE revmesh_viewer_page nlohmann_json::nlohmann_json)
+add_dependencies(test_view revmesh)
+if(REVMESH_VIEWER)
+  find_program(REVMESH_CHROMIUM NAMES chromium chromium-browser
+    DOC "Chromium for the viewer's browser tests (Debian: apt-get install chromium)")
+  foreach(_case 2d 3d failure)
+    add_test(NAME viewer_browser_${_case}
+      COMMAND ${REVMESH_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.mjs
+        --case ${_case} --revmesh $<TARGET_FILE:revmesh> --modules ${REVMESH_NPM_DIR}
+        --chromium ${REVMESH_CHROMIUM} --work ${CMAKE_CURRENT_BINARY_DIR}/viewer)
+    set_tests_properties(viewer_browser_${_case} PROPERTIES LABELS browser TIMEOUT 300)
+  endforeach()
+endif()

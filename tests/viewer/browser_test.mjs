@@ -11,7 +11,7 @@
 // Prints "N passed, M failed"; exit 1 if a check failed.
 import { createRequire } from 'node:module';
 import { execFileSync, spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -257,6 +257,8 @@ const cases = {
 rmSync(work, { recursive: true, force: true });
 mkdirSync(work, { recursive: true });
 try {
+  if (!existsSync(chromium))
+    throw new Error(`no Chromium at ${chromium} (scripts/setup.sh installs Debian's chromium)`);
   await cases[which]();
 } catch (err) {
   failed++;

@@ -26,14 +26,21 @@ class Viewer {
     this.clipAxis = -1;
     this.clipT = 0.5;
     this.clipFlip = false;
+    // Large meshes open without antialiasing and without element edges: with software
+    // WebGL (no GPU) both cost more than the rest of a frame (docs/performance.md).
     const big = data.start.elements.length / (data.dimension + 1) > 20000;
+    this.edges = !big;
     this.panels = ['world', 'material'].map(
       (space) => new Panel($(`view-${space}`), this.model, space, data.bounds[space], { antialias: !big }),
     );
+    for (const p of this.panels) p.setEdges(this.edges);
     this.linkCameras();
     this.buildControls();
     // The views change size with the window and with the text above them.
-    new ResizeObserver(() => this.resize()).observe($('views'));
+    new ResizeObserver(() => {
+      const size = `${$('views').clientWidth}x${$('views').clientHeight}`;
+      if (size !== this.size) this.resize(), this.render();
+    }).observe($('views'));
     this.resize();
     for (const p of this.panels) p.rebuild(this.scale);
     this.update();
@@ -97,7 +104,13 @@ class Viewer {
     for (const p of this.panels) p.render();
   }
   resize() {
+    this.size = `${$('views').clientWidth}x${$('views').clientHeight}`;
     for (const p of this.panels) p.resize();
+  }
+  setEdges(on) {
+    this.edges = on;
+    $('edges').checked = on;
+    for (const p of this.panels) p.setEdges(on);
     this.render();
   }
   setMeasure(k) {
@@ -202,6 +215,7 @@ class Viewer {
       measure: this.scale.measure.name,
       clip: this.clipAxis < 0 ? null : { axis: 'xyz'[this.clipAxis], t: this.clipT, flip: this.clipFlip },
       ids: this.showIds,
+      edges: this.edges,
     };
   }
 
@@ -249,7 +263,8 @@ class Viewer {
         (line.vertices && line.vertices.length ? ` · vertices named: ${line.vertices.join(' ')}` : '');
     }
     $('counts').textContent = counts;
-    drawLegend($('legend'), sc);
+    if (this.legendOf !== sc) drawLegend($('legend'), sc);
+    this.legendOf = sc;
   }
 
   // ---- controls -------------------------------------------------------------------------
@@ -279,6 +294,8 @@ class Viewer {
     d.measures.forEach((m, k) => measure.add(new Option(m.label, String(k))));
     measure.value = String(d.initial_measure);
     measure.addEventListener('change', () => this.setMeasure(Number(measure.value)));
+    $('edges').checked = this.edges;
+    $('edges').addEventListener('change', () => this.setEdges($('edges').checked));
     $('ids').addEventListener('change', () => {
       this.showIds = $('ids').checked;
       this.update();
@@ -317,6 +334,7 @@ class Viewer {
         this.showIds = $('ids').checked;
         this.update();
       },
+      e: () => this.setEdges(!this.edges),
       m: () => this.setMeasure((this.scales.indexOf(this.scale) + 1) % this.scales.length),
       c: () => this.data.dimension === 3 && this.setClip(this.clipAxis >= 2 ? -1 : this.clipAxis + 1),
       '[': () => this.clipAxis >= 0 && this.setClip(this.clipAxis, Math.max(0, this.clipT - 0.02)),
@@ -348,7 +366,9 @@ try {
 // The test hook (docs/viewer.md): the page's state and its navigation, for scripts.
 window.revmeshViewer = {
   ready: true,
-  openedMs: performance.now() - t0,
+  // Milliseconds from the navigation to the page being ready, and of this script alone.
+  readyAt: performance.now(),
+  scriptMs: performance.now() - t0,
   state: () => viewer.state(),
   step: (n = 1) => (viewer.step(n), viewer.state()),
   seek: (position) => (viewer.seek(position), viewer.state()),
@@ -357,6 +377,7 @@ window.revmeshViewer = {
   stepBoundary: (dir) => (viewer.stepBoundary(dir), viewer.state()),
   setMeasure: (k) => (viewer.setMeasure(k), viewer.state()),
   setClip: (axis, t, flip = false) => (viewer.setClip('xyz'.indexOf(axis), t, flip), viewer.state()),
+  setEdges: (on) => (viewer.setEdges(on), viewer.state()),
   showIds: (on) => (($('ids').checked = on), (viewer.showIds = on), viewer.update(), viewer.state()),
   focus: () => (viewer.focus(), viewer.state()),
   // Non-background pixels of the world and material views, read right after drawing.

@@ -16,8 +16,8 @@ export class Model {
     const V = data.vertex_slots;
     const E = data.element_slots;
     const s = data.start;
-    this.world = new Float64Array(V * D);
-    this.material = new Float64Array(V * D);
+    this.world = new Float32Array(V * D); // as WebGL draws them
+    this.material = new Float32Array(V * D);
     this.world.set(s.world);
     this.material.set(s.material);
     this.vertexAlive = new Uint8Array(V);

@@ -81,6 +81,7 @@ class FaceBuffer {
     this.edges.frustumCulled = false;
     this.grow(Math.max(16, capacity));
   }
+  // Room for `capacity` slots, keeping those in use.
   grow(capacity) {
     const pos = new Float32Array(capacity * 9);
     const col = new Float32Array(capacity * 9);
@@ -120,25 +121,31 @@ class FaceBuffer {
     this.free.push(s);
     this.touch(s);
   }
-  // Writes triangle (a, b, c) (each an [x, y, z]) with colour col into slot s.
-  write(s, a, b, c, color) {
-    const p = this.pos;
+  // Writes the triangle of vertices a, b, c (ids into p, D coordinates each; z = 0 in
+  // 2D) with colour `color` into slot s.
+  write(s, p, D, a, b, c, color) {
+    const pos = this.pos;
     const o = s * 9;
-    p[o] = a[0]; p[o + 1] = a[1]; p[o + 2] = a[2];
-    p[o + 3] = b[0]; p[o + 4] = b[1]; p[o + 5] = b[2];
-    p[o + 6] = c[0]; p[o + 7] = c[1]; p[o + 8] = c[2];
+    const corners = [a, b, c];
     for (let k = 0; k < 3; k++) {
+      const v = corners[k] * D;
+      pos[o + 3 * k] = p[v];
+      pos[o + 3 * k + 1] = p[v + 1];
+      pos[o + 3 * k + 2] = D === 3 ? p[v + 2] : 0;
       this.col[o + 3 * k] = color.r;
       this.col[o + 3 * k + 1] = color.g;
       this.col[o + 3 * k + 2] = color.b;
     }
+    // Edges a-b, b-c, c-a.
     const e = this.epos;
     const q = s * 18;
-    const pts = [a, b, b, c, c, a];
-    for (let k = 0; k < 6; k++) {
-      e[q + 3 * k] = pts[k][0];
-      e[q + 3 * k + 1] = pts[k][1];
-      e[q + 3 * k + 2] = pts[k][2];
+    for (let k = 0; k < 3; k++) {
+      const from = o + 3 * k;
+      const to = o + 3 * ((k + 1) % 3);
+      for (let c2 = 0; c2 < 3; c2++) {
+        e[q + 6 * k + c2] = pos[from + c2];
+        e[q + 6 * k + 3 + c2] = pos[to + c2];
+      }
     }
     this.touch(s);
   }
@@ -167,14 +174,21 @@ class FaceBuffer {
     this.lo = Infinity;
     this.hi = -1;
   }
-  // Empties every slot.
-  clear() {
-    this.pos.fill(0);
-    this.epos.fill(0);
-    this.free = [];
-    for (let s = this.capacity - 1; s >= 0; s--) this.free.push(s);
+  // Empties every slot, with room for `capacity` (a buffer much too large or too small
+  // is made anew).
+  clear(capacity) {
+    if (capacity > this.capacity || capacity * 4 < this.capacity) {
+      this.capacity = 0;
+      this.free = [];
+      this.grow(capacity);
+    } else {
+      this.pos.fill(0);
+      this.epos.fill(0);
+      this.free = [];
+      for (let s = this.capacity - 1; s >= 0; s--) this.free.push(s);
+      this.all = true;
+    }
     this.used = 0;
-    this.all = true;
   }
 }
 
@@ -199,8 +213,8 @@ export class Panel {
     this.light = new THREE.DirectionalLight(0xffffff, 1.6);
     this.scene.add(this.light);
 
-    const count = Math.max(16, (model.elementSlots() * this.F) / (this.D === 3 ? 4 : 1));
-    this.buffer = new FaceBuffer(count, this.D === 3 ? 0.25 : 0.6, this.D === 3);
+    // Grown as needed; in 3D mostly the surface is drawn, a few faces per element.
+    this.buffer = new FaceBuffer(1024, this.D === 3 ? 0.25 : 0.6, this.D === 3);
     this.scene.add(this.buffer.faces, this.buffer.edges);
     this.slot = new Int32Array(model.elementSlots() * this.F).fill(-1);
     this.kept = new Uint8Array(model.elementSlots());
@@ -382,9 +396,11 @@ export class Panel {
     const base = e * this.K;
     this.buffer.write(
       s,
-      this.point(el[base + loc[0]]),
-      this.point(el[base + loc[1]]),
-      this.point(el[base + loc[2]]),
+      this.model.positions(this.space),
+      this.D,
+      el[base + loc[0]],
+      el[base + loc[1]],
+      el[base + loc[2]],
       scale.color(this.model.values[scale.index][e]),
     );
   }
@@ -408,8 +424,13 @@ export class Panel {
     const E = m.elementSlots();
     for (let e = 0; e < E; e++) this.kept[e] = this.keeps(e) ? 1 : 0;
     this.slot.fill(-1);
-    this.buffer.clear();
+    let faces = 0;
+    for (let e = 0; e < E; e++) for (let i = 0; i < this.F; i++) faces += this.shows(e, i) ? 1 : 0;
+    this.buffer.clear(Math.ceil(faces * 1.25) + 64);
     for (let e = 0; e < E; e++) for (let i = 0; i < this.F; i++) this.refreshFace(e, i, scale);
+  }
+  setEdges(on) {
+    this.buffer.edges.visible = on;
   }
   setClip(clip, scale) {
     this.clip = clip;
@@ -420,14 +441,14 @@ export class Panel {
   // highlight: {added: [slots], removedPoints: flat coordinates of the ghosts' vertices
   // (K per element, D each), violation: [slots], dots: [vertex ids], badDots: [ids]}.
   showLine(h) {
-    for (const o of this.overlay.children) {
-      o.geometry.dispose();
-      o.material.dispose();
-    }
+    // The overlay's materials are made once: a material disposed and made again each
+    // step would cost a shader compilation per step.
+    if (!this.overlayMaterials) this.overlayMaterials = this.makeOverlayMaterials();
+    const mats = this.overlayMaterials;
+    for (const o of this.overlay.children) o.geometry.dispose();
     this.overlay.clear();
     const D = this.D;
     const K = this.K;
-    const through = this.D === 3; // drawn through the surface in 3D
     const edgesOf = (corners) => {
       const out = [];
       for (let j = 0; j < corners.length; j += K)
@@ -440,27 +461,54 @@ export class Panel {
         for (let i = 0; i < K; i++) out.push(this.point(this.model.elements[e * K + i]));
       return out;
     };
-    const lines = (coords, color, dashed) => {
-      if (!coords.length) return;
+    const geometry = (coords) => {
       const g = new THREE.BufferGeometry();
       g.setAttribute('position', new THREE.Float32BufferAttribute(coords, 3));
-      const mat = dashed
-        ? new THREE.LineDashedMaterial({ color, dashSize: this.radius() / 60, gapSize: this.radius() / 90 })
-        : new THREE.LineBasicMaterial({ color });
-      mat.depthTest = !through;
-      const l = new THREE.LineSegments(g, mat);
-      if (dashed) l.computeLineDistances();
+      return g;
+    };
+    const lines = (coords, mat) => {
+      if (!coords.length) return;
+      const l = new THREE.LineSegments(geometry(coords), mat);
+      if (mat.isLineDashedMaterial) l.computeLineDistances();
       l.renderOrder = 2;
       this.overlay.add(l);
     };
-    const faces = (corners, color, opacity) => {
+    const faces = (corners, mat) => {
       if (!corners.length) return;
       const coords = [];
       for (let j = 0; j < corners.length; j += K)
         for (const f of FACES[D]) for (const i of f) coords.push(...corners[j + i]);
-      const g = new THREE.BufferGeometry();
-      g.setAttribute('position', new THREE.Float32BufferAttribute(coords, 3));
-      const mat = new THREE.MeshBasicMaterial({
+      const mesh = new THREE.Mesh(geometry(coords), mat);
+      mesh.renderOrder = 1;
+      this.overlay.add(mesh);
+    };
+    const dots = (ids, mat) => {
+      if (!ids.length) return;
+      const coords = [];
+      for (const v of ids) coords.push(...this.point(v));
+      const p = new THREE.Points(geometry(coords), mat);
+      p.renderOrder = 3;
+      this.overlay.add(p);
+    };
+    const ghost = [];
+    const gp = h.removedPoints[this.space];
+    for (let j = 0; j < gp.length; j += D) ghost.push([gp[j], gp[j + 1], D === 3 ? gp[j + 2] : 0]);
+    faces(ghost, mats.removedFaces);
+    lines(edgesOf(ghost), mats.removedEdges);
+    const added = cornersOfSlots(h.added);
+    faces(added, mats.addedFaces);
+    lines(edgesOf(added), mats.addedEdges);
+    const bad = cornersOfSlots(h.violation);
+    faces(bad, mats.badFaces);
+    lines(edgesOf(bad), mats.badEdges);
+    dots(h.dots, mats.dots);
+    dots(h.badDots, mats.badDots);
+  }
+  makeOverlayMaterials() {
+    const through = this.D === 3; // drawn through the surface in 3D
+    const r = this.radius();
+    const faces = (color, opacity) =>
+      new THREE.MeshBasicMaterial({
         color,
         transparent: true,
         opacity,
@@ -468,34 +516,24 @@ export class Panel {
         depthTest: !through,
         depthWrite: false,
       });
-      const mesh = new THREE.Mesh(g, mat);
-      mesh.renderOrder = 1;
-      this.overlay.add(mesh);
+    const edges = (color) => new THREE.LineBasicMaterial({ color, depthTest: !through });
+    const dots = (color, size) =>
+      new THREE.PointsMaterial({ color, size, sizeAttenuation: false, depthTest: !through });
+    return {
+      removedFaces: faces(COLORS.removed, 0.12),
+      removedEdges: new THREE.LineDashedMaterial({
+        color: COLORS.removed,
+        dashSize: r / 60,
+        gapSize: r / 90,
+        depthTest: !through,
+      }),
+      addedFaces: faces(COLORS.added, through ? 0.18 : 0.3),
+      addedEdges: edges(COLORS.added),
+      badFaces: faces(COLORS.violation, 0.3),
+      badEdges: edges(COLORS.violation),
+      dots: dots(COLORS.moved, 5),
+      badDots: dots(COLORS.violation, 8),
     };
-    const dots = (ids, color, size) => {
-      if (!ids.length) return;
-      const coords = [];
-      for (const v of ids) coords.push(...this.point(v));
-      const g = new THREE.BufferGeometry();
-      g.setAttribute('position', new THREE.Float32BufferAttribute(coords, 3));
-      const mat = new THREE.PointsMaterial({ color, size, sizeAttenuation: false, depthTest: !through });
-      const p = new THREE.Points(g, mat);
-      p.renderOrder = 3;
-      this.overlay.add(p);
-    };
-    const ghost = [];
-    const gp = h.removedPoints[this.space];
-    for (let j = 0; j < gp.length; j += D) ghost.push([gp[j], gp[j + 1], D === 3 ? gp[j + 2] : 0]);
-    faces(ghost, COLORS.removed, 0.12);
-    lines(edgesOf(ghost), COLORS.removed, true);
-    const added = cornersOfSlots(h.added);
-    faces(added, COLORS.added, through ? 0.18 : 0.3);
-    lines(edgesOf(added), COLORS.added, false);
-    const bad = cornersOfSlots(h.violation);
-    faces(bad, COLORS.violation, 0.3);
-    lines(edgesOf(bad), COLORS.violation, false);
-    dots(h.dots, COLORS.moved, 5);
-    dots(h.badDots, COLORS.violation, 8);
   }
 
   // Vertex ids as labels (null: none).
