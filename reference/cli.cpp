@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   ViewArgs view;
   auto* v = app.add_subcommand("view", "write a trace viewer: one self-contained HTML page");
   v->add_option("--mesh", view.mesh, "the mesh the trace starts from")->required();
-  v->add_option("--trace", view.trace, "JSON Lines trace (SPEC section 8)")->required();
+  v->add_option("--trace", view.trace, "JSON Lines trace (docs/trace-format.md)")->required();
   v->add_option("-o,--out", view.out, "the page to write (.html)")->required();
   v->add_option("--metric", view.metric,
                 "colouring it opens with: quality (2D default) or dirichlet")

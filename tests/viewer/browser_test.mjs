@@ -63,6 +63,19 @@ const traceLines = (file) =>
     .filter((l) => l.trim() !== '')
     .map((l) => JSON.parse(l));
 
+// Boundary facets (facets in exactly one element) of a mesh file, counted by meshio: what
+// the page draws of a tetrahedral mesh without a clipping plane.
+function boundaryFacets(file) {
+  const script = `
+import itertools, sys, collections, meshio
+m = meshio.read(sys.argv[1])
+cells = [c.data for c in m.cells if c.type == "tetra"][0]
+n = collections.Counter(tuple(sorted(f)) for t in cells.tolist() for f in itertools.combinations(t, 3))
+print(sum(1 for k in n.values() if k == 1))`;
+  // Debian's python3, which has python3-meshio (scripts/setup.sh), as the interop tests.
+  return Number(execFileSync('/usr/bin/python3', ['-c', script, join(work, file)], { encoding: 'utf8' }));
+}
+
 // The first k lines of a trace, as a file of its own.
 function prefix(trace, k) {
   const name = `prefix-${k}.jsonl`;
@@ -134,6 +147,19 @@ function compareLine(st, traceLine, k, mesh, trace) {
   equal(st.verdict, r.valid ? 'valid' : `${r.first_failure.invariant} ${r.first_failure.kind}`, `line ${k}: verdict`);
 }
 
+// The mesh the page holds after line k against the trace's own arithmetic: the start
+// plus what lines 1..k added, less what they removed.
+function compareMesh(st, start, lines, k) {
+  let elements = start.elements;
+  let vertices = start.vertices;
+  for (const l of lines.slice(0, k)) {
+    elements += (l.add || []).length - (l.remove || []).length;
+    vertices += (l.new_vertices || []).length;
+  }
+  equal(st.elements, elements, `line ${k}: elements in the page's mesh`);
+  check(st.vertices <= vertices, `line ${k}: vertices at most those ever created`, `${st.vertices} > ${vertices}`);
+}
+
 async function drawn(page, what) {
   const px = await hook(page, 'drawnPixels');
   check(px.length === 2 && px.every((n) => n > 1000), `${what}: both views drawn`, JSON.stringify(px));
@@ -147,10 +173,14 @@ const cases = {
     run(['run', '--mesh', 'rect.vtu', '--steps', '5', '--frames', 'none', '--out', 'run', '--trace', 't.jsonl', '--quiet']);
     run(['view', '--mesh', 'rect.vtu', '--trace', 't.jsonl', '-o', 'view.html']);
     const lines = traceLines('t.jsonl');
-    const vertices = JSON.parse(run(['check', 'rect.vtu', '--json'])).vertices;
+    const report = JSON.parse(run(['check', 'rect.vtu', '--json']));
+    const vertices = report.vertices;
+    const summary = JSON.parse(readFileSync(join(work, 'run', 'summary.json'), 'utf8'));
     await withPage('view.html', async (page) => {
       let st = await state(page);
       equal([st.position, st.positions, st.verdict], [0, lines.length, 'start'], 'opens at the start');
+      equal([st.elements, st.vertices], [report.elements, report.vertices], 'the start mesh: revmesh check --json');
+      equal(st.faces, [st.elements, st.elements], '2D: each view draws every triangle');
       await drawn(page, 'start');
       // Keys: two steps right, one left.
       await page.keyboard.press('ArrowRight');
@@ -164,7 +194,9 @@ const cases = {
       check(seen.has('flip') && seen.has('deform'), 'the trace has flips and deform lines', [...seen].join(' '));
       for (const op of seen) {
         const k = lines.findIndex((l) => l.op === op) + 1;
-        compareLine(await hook(page, 'gotoLine', k), lines[k - 1], k, 'rect.vtu', 't.jsonl');
+        st = await hook(page, 'gotoLine', k);
+        compareLine(st, lines[k - 1], k, 'rect.vtu', 't.jsonl');
+        compareMesh(st, report, lines, k);
       }
       // The "next step" key lands on a deform line.
       await hook(page, 'seek', 0);
@@ -175,6 +207,10 @@ const cases = {
       // The last line, then back to the start: the start mesh again.
       const last = await hook(page, 'seek', lines.length);
       compareLine(last, lines[lines.length - 1], lines.length, 'rect.vtu', 't.jsonl');
+      equal([last.elements, last.vertices], [summary.final.elements, summary.final.vertices], 'the last line: the final mesh of summary.json');
+      equal(last.faces, [last.elements, last.elements], '2D: every triangle drawn at the end');
+      st = await hook(page, 'seek', 0);
+      equal([st.elements, st.vertices], [report.elements, report.vertices], 'back at the start: the start mesh again');
       // Vertex ids on demand: one label per vertex of the start mesh, in each view.
       await hook(page, 'seek', 0);
       await hook(page, 'showIds', true);
@@ -189,18 +225,35 @@ const cases = {
     run(['generate', 'box', '-o', 'bar.vtu']);
     run(['run', '--mesh', 'bar.vtu', '--steps', '10', '--frames', 'none', '--out', 'run', '--view', '--quiet']);
     const lines = traceLines('run/trace.jsonl');
+    const report = JSON.parse(run(['check', 'bar.vtu', '--json']));
+    const summary = JSON.parse(readFileSync(join(work, 'run', 'summary.json'), 'utf8'));
     await withPage('run/view.html', async (page) => {
       await drawn(page, 'start');
+      const st0 = await state(page);
+      equal(st0.elements, report.elements, 'the start mesh: revmesh check --json');
+      const surface = boundaryFacets('bar.vtu');
+      equal(st0.faces, [surface, surface], 'the start: each view draws the boundary facets (meshio)');
       for (const op of ['flip23', 'flip32', 'edge_removal', 'contraction', 'insertion', 'smoothing', 'deform']) {
         const k = lines.findIndex((l) => l.op === op) + 1;
         check(k > 0, `the trace has a ${op} line`);
-        if (k > 0) compareLine(await hook(page, 'gotoLine', k), lines[k - 1], k, 'bar.vtu', 'run/trace.jsonl');
+        if (k > 0) {
+          const st = await hook(page, 'gotoLine', k);
+          compareLine(st, lines[k - 1], k, 'bar.vtu', 'run/trace.jsonl');
+          compareMesh(st, report, lines, k);
+        }
       }
       // Stepping back undoes exactly: line k again after going past it and back.
       const k = lines.findIndex((l) => l.op === 'insertion') + 1;
+      const there = await hook(page, 'gotoLine', k);
       await hook(page, 'gotoLine', k + 40);
-      await hook(page, 'step', -40);
-      compareLine(await state(page), lines[k - 1], k, 'bar.vtu', 'run/trace.jsonl');
+      const back = await hook(page, 'step', -40);
+      compareLine(back, lines[k - 1], k, 'bar.vtu', 'run/trace.jsonl');
+      compareMesh(back, report, lines, k);
+      equal(back.faces, there.faces, 'stepping back: the same faces drawn');
+      const end = await hook(page, 'seek', lines.length);
+      equal([end.elements, end.vertices], [summary.final.elements, summary.final.vertices], 'the last line: the final mesh of summary.json');
+      const finalSurface = boundaryFacets('run/final.vtu');
+      equal(end.faces, [finalSurface, finalSurface], 'the last line: the boundary facets of final.vtu (meshio)');
       // The clipping plane through the middle of the bar shows its interior.
       const before = await hook(page, 'drawnPixels');
       const st = await hook(page, 'setClip', 'z', 0.5);
@@ -241,8 +294,10 @@ const cases = {
       equal([st.line, st.op, st.ok, st.invariant, st.kind, st.message], [f.line, f.op, false, f.invariant, f.kind, f.message], 'first failure: the line and verdict of replay --json');
       equal(st.violation_elements, (f.elements || []).length, 'the elements the verdict names are highlighted');
       compareLine(st, line, planted, 'rect.vtu', 'planted.jsonl');
-      const shown = await page.$eval('#text', (e) => e.textContent);
-      check(shown.includes(`${f.invariant} ${f.kind}`) && shown.includes(f.message), 'the verdict is on the page as text', shown);
+      const shown = await page.evaluate(() => ['verdict', 'message'].map((id) => document.getElementById(id).textContent));
+      equal(shown, [`${f.invariant} ${f.kind}`, f.message], 'the verdict and its message are on the page as text');
+      const listed = await page.$$eval('#violations li', (l) => l.map((e) => e.textContent));
+      equal(listed, f.violations, 'every violation replay found is listed');
       await page.keyboard.press('Home');
       await page.keyboard.press('f');
       equal((await state(page)).line, planted, 'the f key: first failure');

@@ -216,6 +216,10 @@ class Viewer {
       clip: this.clipAxis < 0 ? null : { axis: 'xyz'[this.clipAxis], t: this.clipT, flip: this.clipFlip },
       ids: this.showIds,
       edges: this.edges,
+      // The mesh the page holds now, and the faces each view draws.
+      elements: count(this.model.elementAlive),
+      vertices: count(this.model.vertexAlive),
+      faces: this.panels.map((p) => p.faceCount()),
     };
   }
 
@@ -347,6 +351,12 @@ class Viewer {
     e.preventDefault();
     act();
   }
+}
+
+function count(flags) {
+  let n = 0;
+  for (let i = 0; i < flags.length; i++) n += flags[i];
+  return n;
 }
 
 // "valid", "valid (note: unknown_op)", or "INVARIANT kind" as `revmesh replay` prints it.

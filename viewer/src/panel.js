@@ -338,7 +338,8 @@ export class Panel {
     if (this.labelGroup.children.length) this.labels.render(this.scene, this.camera);
   }
 
-  // Pixels that are not background, read right after drawing (for the tests).
+  // Pixels drawn in something else than the background, read right after drawing (for
+  // the tests; a canvas never drawn reads as transparent, and counts nothing).
   drawnPixels() {
     this.render();
     const gl = this.renderer.getContext();
@@ -348,7 +349,7 @@ export class Panel {
     gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
     let n = 0;
     for (let i = 0; i < px.length; i += 4)
-      if (px[i] !== 255 || px[i + 1] !== 255 || px[i + 2] !== 255) n++;
+      if (px[i + 3] !== 0 && (px[i] !== 255 || px[i + 1] !== 255 || px[i + 2] !== 255)) n++;
     return n;
   }
 
@@ -428,6 +429,9 @@ export class Panel {
     for (let e = 0; e < E; e++) for (let i = 0; i < this.F; i++) faces += this.shows(e, i) ? 1 : 0;
     this.buffer.clear(Math.ceil(faces * 1.25) + 64);
     for (let e = 0; e < E; e++) for (let i = 0; i < this.F; i++) this.refreshFace(e, i, scale);
+  }
+  faceCount() {
+    return this.buffer.capacity - this.buffer.free.length;
   }
   setEdges(on) {
     this.buffer.edges.visible = on;
