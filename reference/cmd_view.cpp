@@ -175,28 +175,37 @@ class Collector {
     out += ",\"died\":";
     put_ints(out, died);
 
-    // Adjacency rows that may have changed: the added elements, their neighbours, and
-    // the elements now on the facets of the removed ones.
-    std::set<EId> rows;
+    // Adjacency: the rows of the added elements, and every entry of another element that
+    // may have changed, as (slot, local index, neighbour): the entries across a facet of
+    // a removed element (which pointed to it) and those across a facet of an added one.
+    std::vector<long long> rows;
+    const std::set<EId> added_set(fp.added_ids.begin(), fp.added_ids.end());
     for (EId e : fp.added_ids) {
-      rows.insert(e);
-      for (int i = 0; i <= D; ++i)
-        if (m.neighbor(e, i) != kNone) rows.insert(m.neighbor(e, i));
+      rows.push_back(e);
+      for (int i = 0; i <= D; ++i) rows.push_back(m.neighbor(e, i));
     }
-    for (const auto& s : fp.removed)
+    std::set<std::pair<EId, int>> entries;
+    auto entries_on = [&](const Simplex<D>& s) {
       for (int i = 0; i <= D; ++i) {
-        std::array<VId, D> f;
+        Facet<D> f;
         for (int k = 0, j = 0; k <= D; ++k)
           if (k != i) f[j++] = s[k];
-        for (EId e : m.elements_containing(f.data(), D)) rows.insert(e);
+        for (EId e : m.elements_containing(f.data(), D))
+          if (!added_set.count(e)) entries.insert({e, m.local_opposite(e, f)});
       }
-    std::vector<long long> adj;
-    for (EId e : rows) {
-      adj.push_back(e);
-      for (int i = 0; i <= D; ++i) adj.push_back(m.neighbor(e, i));
+    };
+    for (const auto& s : fp.removed) entries_on(s);
+    for (const auto& s : fp.added) entries_on(s);
+    std::vector<long long> links;
+    for (const auto& [e, i] : entries) {
+      links.push_back(e);
+      links.push_back(i);
+      links.push_back(m.neighbor(e, i));
     }
     out += ",\"adjacency\":";
-    put_ints(out, adj);
+    put_ints(out, rows);
+    out += ",\"links\":";
+    put_ints(out, links);
 
     // Values that may have changed: the added elements and the stars of moved vertices.
     std::set<EId> changed(fp.added_ids.begin(), fp.added_ids.end());

@@ -71,7 +71,7 @@ async function once() {
     const inPage = await tab.evaluate(() => window.revmeshViewer.readyAt);
     const result = await tab.evaluate((n) => {
       const v = window.revmeshViewer;
-      const gl = document.querySelector('#view-world canvas').getContext('webgl2');
+      const gl = document.getElementById('canvas').getContext('webgl2');
       const px = new Uint8Array(4);
       const timed = (f) => {
         const t = performance.now();

@@ -151,10 +151,13 @@ TEST(ViewPage, DataDescribesEveryJudgedLine) {
   EXPECT_FALSE(lines[2]["violations"].empty());
   // The contraction killed vertex 0.
   EXPECT_EQ(lines[2]["died"], nlohmann::json::array({0}));
-  // The flips change the two triangles' values and adjacency rows (slot, 3 neighbours).
+  // The first flip: values and adjacency rows of its two triangles (slot, 3 neighbours):
+  // (0 1 3) in slot 1 has (1 4 3) across edge 1-3 and nothing else; (1 4 3) in slot 0
+  // has (1 5 4) (slot 3) across 1-4 and (0 1 3) across 1-3. The entry of (1 5 4) across
+  // 1-4 (local index 1, opposite vertex 5) is relinked to slot 0.
   EXPECT_EQ(lines[0]["values"].size(), 2u * 3u);
-  EXPECT_EQ(lines[0]["adjacency"].size() % 4, 0u);
-  EXPECT_GE(lines[0]["adjacency"].size(), 2u * 4u);
+  EXPECT_EQ(lines[0]["adjacency"], nlohmann::json::array({1, 0, -1, -1, 0, -1, 1, 3}));
+  EXPECT_EQ(lines[0]["links"], nlohmann::json::array({3, 1, 0}));
   EXPECT_EQ(d["summary"]["first_failure"], 2);
   EXPECT_EQ(d["summary"]["valid"], false);
 }

@@ -112,8 +112,14 @@ async function withPage(html, body) {
     page.on('pageerror', (e) => errors.push(e.message));
     page.on('request', (r) => requests.push(r.url()));
     const url = pathToFileURL(join(work, html)).href;
+    // An error while the page opens fails at once, not after the wait.
+    const failed = new Promise((_, reject) => page.on('pageerror', (e) => reject(new Error(`page: ${e.message}`))));
+    failed.catch(() => {});
     await page.goto(url);
-    await page.waitForFunction('window.revmeshViewer && window.revmeshViewer.ready', { timeout: 60000 });
+    await Promise.race([
+      page.waitForFunction('window.revmeshViewer && window.revmeshViewer.ready', { timeout: 60000 }),
+      failed,
+    ]);
     await body(page);
     await page.screenshot({ path: join(work, 'screenshot.png') });
     // Self-contained: the page asked for nothing but itself.

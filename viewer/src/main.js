@@ -4,6 +4,7 @@
 // JSON that `revmesh view` embedded in the page (docs/viewer.md describes it). The page
 // shows the mesh after line k in world and material space side by side; stepping moves
 // k. Nothing the page says about validity or quality is computed here.
+import { WebGLRenderer } from 'three';
 import { Model } from './model.js';
 import { Panel } from './panel.js';
 import { ColorScale, drawLegend } from './colors.js';
@@ -30,8 +31,13 @@ class Viewer {
     // WebGL (no GPU) both cost more than the rest of a frame (docs/performance.md).
     const big = data.start.elements.length / (data.dimension + 1) > 20000;
     this.edges = !big;
+    this.renderer = new WebGLRenderer({ antialias: !big });
+    this.renderer.setPixelRatio(1);
+    this.renderer.setClearColor(0xffffff);
+    this.renderer.domElement.id = 'canvas';
+    $('views').prepend(this.renderer.domElement);
     this.panels = ['world', 'material'].map(
-      (space) => new Panel($(`view-${space}`), this.model, space, data.bounds[space], { antialias: !big }),
+      (space) => new Panel($(`view-${space}`), this.renderer, this.model, space, data.bounds[space]),
     );
     for (const p of this.panels) p.setEdges(this.edges);
     this.linkCameras();
@@ -44,6 +50,8 @@ class Viewer {
     this.resize();
     for (const p of this.panels) p.rebuild(this.scale);
     this.update();
+    // Once the first frame is out, prepare the shaders of the highlights.
+    requestAnimationFrame(() => setTimeout(() => this.panels.forEach((p) => p.warmUp()), 0));
   }
 
   // ---- navigation ---------------------------------------------------------------------
@@ -79,14 +87,16 @@ class Viewer {
 
   // ---- drawing ------------------------------------------------------------------------
   linkCameras() {
+    // Orbiting, panning or zooming one view moves the other the same way. `this.unlinked`
+    // is set while a view is placed on its own (focus, home).
     const [a, b] = this.panels;
-    let busy = false;
     const link = (from, to) =>
       from.controls.addEventListener('change', () => {
-        if (busy) return;
-        busy = true;
-        to.follow(from);
-        busy = false;
+        if (!this.unlinked) {
+          this.unlinked = true;
+          to.follow(from);
+          this.unlinked = false;
+        }
         this.requestRender();
       });
     link(a, b);
@@ -105,6 +115,7 @@ class Viewer {
   }
   resize() {
     this.size = `${$('views').clientWidth}x${$('views').clientHeight}`;
+    this.renderer.setSize($('views').clientWidth, $('views').clientHeight);
     for (const p of this.panels) p.resize();
   }
   setEdges(on) {
@@ -118,6 +129,8 @@ class Viewer {
     $('measure').value = String(k);
     for (const p of this.panels) p.rebuild(this.scale);
     this.update();
+    // Once the first frame is out, prepare the shaders of the highlights.
+    requestAnimationFrame(() => setTimeout(() => this.panels.forEach((p) => p.warmUp()), 0));
   }
   setClip(axis, t = this.clipT, flip = this.clipFlip) {
     this.clipAxis = axis;
@@ -131,6 +144,7 @@ class Viewer {
     this.update();
   }
   focus() {
+    this.unlinked = true;
     const h = this.highlight();
     for (const p of this.panels) {
       const pts = [...h.removedPoints[p.space]];
@@ -139,6 +153,7 @@ class Viewer {
       for (const v of [...h.dots, ...this.cornerIds(h.added)]) for (let k = 0; k < D; k++) pts.push(pos[v * D + k]);
       p.focus(pts);
     }
+    this.unlinked = false;
     this.render();
   }
   cornerIds(slots) {
@@ -313,7 +328,9 @@ class Viewer {
     flip.addEventListener('change', clipChanged);
     if (d.dimension === 2) $('clip-box').style.display = 'none';
     $('home').addEventListener('click', () => {
+      this.unlinked = true;
       for (const p of this.panels) p.home();
+      this.unlinked = false;
       this.render();
     });
     $('focus').addEventListener('click', () => this.focus());

@@ -95,11 +95,16 @@ export class Model {
     place(line.new_vertices);
     place(line.moved);
     for (const v of line.died) set(this.vertexAlive, v, 0);
-    const adj = line.adjacency;
+    const adj = line.adjacency; // rows of the added elements
     for (let j = 0; j < adj.length; j += K + 1) {
       const e = adj[j];
       for (let i = 0; i < K; i++) set(this.adjacency, e * K + i, adj[j + 1 + i]);
       dirty.add(e);
+    }
+    const links = line.links; // single entries of other elements: slot, local index, neighbour
+    for (let j = 0; j < links.length; j += 3) {
+      set(this.adjacency, links[j] * K + links[j + 1], links[j + 2]);
+      dirty.add(links[j]);
     }
     const vals = line.values;
     const M = this.values.length;
@@ -125,6 +130,7 @@ export class Model {
     const K = this.K;
     for (let j = 0; j < line.added.length; j += K + 1) dirty.add(line.added[j]);
     for (let j = 0; j < line.adjacency.length; j += K + 1) dirty.add(line.adjacency[j]);
+    for (let j = 0; j < line.links.length; j += 3) dirty.add(line.links[j]);
     const M = this.values.length;
     for (let j = 0; j < line.values.length; j += M + 1) dirty.add(line.values[j]);
   }

@@ -193,7 +193,9 @@ class FaceBuffer {
 }
 
 export class Panel {
-  constructor(container, model, space, bounds, options) {
+  // `renderer` is shared by both views (one WebGL context: one set of shaders, one
+  // canvas under both views); each view draws into the rectangle of its `container`.
+  constructor(container, renderer, model, space, bounds) {
     this.model = model;
     this.space = space;
     this.D = model.D;
@@ -201,10 +203,7 @@ export class Panel {
     this.F = FACES[this.D].length;
     this.bounds = bounds; // [min x, min y, (min z,) max x, ...] over the whole trace
     this.container = container;
-    this.renderer = new THREE.WebGLRenderer({ antialias: options.antialias });
-    this.renderer.setPixelRatio(1);
-    this.renderer.setClearColor(0xffffff);
-    container.appendChild(this.renderer.domElement);
+    this.renderer = renderer;
     this.labels = new CSS2DRenderer();
     this.labels.domElement.className = 'labels';
     container.appendChild(this.labels.domElement);
@@ -250,7 +249,7 @@ export class Panel {
     } else {
       this.camera = new THREE.PerspectiveCamera(35, 1, r / 100, r * 100);
     }
-    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls = new OrbitControls(this.camera, this.container);
     if (this.D === 2) {
       this.controls.enableRotate = false;
       this.controls.screenSpacePanning = true;
@@ -312,7 +311,6 @@ export class Panel {
   resize() {
     const w = this.container.clientWidth;
     const h = this.container.clientHeight;
-    this.renderer.setSize(w, h);
     this.labels.setSize(w, h);
     const a = w / Math.max(1, h);
     if (this.D === 2) {
@@ -331,9 +329,21 @@ export class Panel {
     }
     this.camera.updateProjectionMatrix();
   }
+  // This view's rectangle in the shared canvas, in WebGL's pixels (origin bottom left).
+  rect() {
+    const canvas = this.renderer.domElement.getBoundingClientRect();
+    const box = this.container.getBoundingClientRect();
+    const x = Math.round(box.left - canvas.left);
+    const y = Math.round(canvas.bottom - box.bottom);
+    return [x, y, Math.round(box.width), Math.round(box.height)];
+  }
   render() {
     this.light.position.copy(this.camera.position);
     this.buffer.upload();
+    const [x, y, w, h] = this.rect();
+    this.renderer.setViewport(x, y, w, h);
+    this.renderer.setScissor(x, y, w, h);
+    this.renderer.setScissorTest(true);
     this.renderer.render(this.scene, this.camera);
     if (this.labelGroup.children.length) this.labels.render(this.scene, this.camera);
   }
@@ -343,10 +353,9 @@ export class Panel {
   drawnPixels() {
     this.render();
     const gl = this.renderer.getContext();
-    const w = gl.drawingBufferWidth;
-    const h = gl.drawingBufferHeight;
+    const [x, y, w, h] = this.rect();
     const px = new Uint8Array(w * h * 4);
-    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
     let n = 0;
     for (let i = 0; i < px.length; i += 4)
       if (px[i + 3] !== 0 && (px[i] !== 255 || px[i + 1] !== 255 || px[i + 2] !== 255)) n++;
@@ -507,6 +516,24 @@ export class Panel {
     lines(edgesOf(bad), mats.badEdges);
     dots(h.dots, mats.dots);
     dots(h.badDots, mats.badDots);
+  }
+  // Compiles the overlay's shaders ahead of the first line that needs them (with software
+  // WebGL a compilation takes a tenth of a second or more).
+  warmUp() {
+    if (!this.overlayMaterials) this.overlayMaterials = this.makeOverlayMaterials();
+    const scene = new THREE.Scene();
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.Float32BufferAttribute([0, 0, 0, 1, 0, 0, 0, 1, 0], 3));
+    for (const m of Object.values(this.overlayMaterials)) {
+      const o = m.isPointsMaterial
+        ? new THREE.Points(g, m)
+        : m.isLineBasicMaterial
+          ? new THREE.LineSegments(g, m)
+          : new THREE.Mesh(g, m);
+      scene.add(o);
+    }
+    this.renderer.compile(scene, this.camera);
+    g.dispose();
   }
   makeOverlayMaterials() {
     const through = this.D === 3; // drawn through the surface in 3D
