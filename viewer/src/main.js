@@ -21,6 +21,15 @@ class Viewer {
   constructor(data) {
     this.data = data;
     this.model = new Model(data);
+    // For each judged line, its place among the lines of its deformation step.
+    this.inStep = [];
+    let first = 0;
+    data.lines.forEach((l, k) => {
+      if (k > 0 && l.step !== data.lines[k - 1].step) first = k;
+      this.inStep.push(k - first + 1);
+    });
+    this.stepLength = new Map();
+    for (const l of data.lines) this.stepLength.set(l.step, (this.stepLength.get(l.step) || 0) + 1);
     this.scales = data.measures.map((m, k) => Object.assign(new ColorScale(m), { index: k }));
     this.scale = this.scales[data.initial_measure];
     this.showIds = false;
@@ -246,7 +255,10 @@ class Viewer {
     const where =
       st.position === 0
         ? 'start mesh (before line 1)'
-        : `line ${st.line} · ${st.position} of ${st.positions} judged` + (d.steps ? ` · step ${st.step}` : '');
+        : `line ${st.line} · ${st.position} of ${st.positions} judged` +
+          (d.steps
+            ? ` · step ${st.step} of ${d.steps}, line ${this.inStep[st.position - 1]} of ${this.stepLength.get(st.step)} in it`
+            : '');
     $('where').textContent = where;
     $('op').textContent = st.op || '';
     const verdict = $('verdict');

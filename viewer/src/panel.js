@@ -275,8 +275,8 @@ export class Panel {
   focus(points) {
     if (!points.length) return;
     const D = this.D;
-    const lo = [Infinity, Infinity, 0];
-    const hi = [-Infinity, -Infinity, 0];
+    const lo = [Infinity, Infinity, D === 3 ? Infinity : 0];
+    const hi = [-Infinity, -Infinity, D === 3 ? -Infinity : 0];
     for (let j = 0; j < points.length; j += D)
       for (let k = 0; k < D; k++) {
         lo[k] = Math.min(lo[k], points[j + k]);
