@@ -67,13 +67,13 @@ int main(int argc, char** argv) {
               "do not require material validity (thesis 5.2.4)");
   r->add_flag("--undo", run.undo, "undo everything at the end and compare with the input");
   r->add_option("--trace", run.trace, "write every operation as JSON Lines (SPEC section 8)");
+  r->add_flag("--view", run.view,
+              "also write DIR/view.html, the trace viewer of the run (trace: --trace, else "
+              "DIR/trace.jsonl)");
   r->add_option("--seed", run.seed, "recorded in summary.json; the passes draw no random numbers");
   r->add_option("--frames", run.frames, "all (default), none, or every K-th step");
   r->add_option("--out", run.out, "output directory (default out/run)");
   r->add_flag("--quiet", run.quiet, "no progress lines");
-  r->add_flag("--view", run.view,
-              "also write DIR/view.html, the trace viewer of the run (trace: --trace, else "
-              "DIR/trace.jsonl)");
 
   std::string experiment, experiment_out;
   auto* x = app.add_subcommand("experiment", "re-run one of the thesis's experiments");

@@ -25,11 +25,11 @@ struct RunOptions {
   bool no_control_mesh = false;
   bool undo = false;
   std::string trace;
+  bool view = false;  // then DIR/view.html of the run's trace (cli.cpp, reference/view.hpp)
   std::uint64_t seed = 0;
   std::string frames = "all";  // all | none | K
   std::string out = "out/run";
   bool quiet = false;
-  bool view = false;  // then DIR/view.html of the run's trace (cli.cpp, reference/view.hpp)
 };
 
 // Returns the exit code (see commands.hpp).

@@ -7,8 +7,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
   gmsh tetgen python3-meshio python3-matplotlib python3-numpy
-  chromium
 )
+packages+=(chromium)  # the trace viewer's browser tests (tests/viewer)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
