@@ -83,13 +83,19 @@ async function once() {
       const start = Math.max(0, Math.floor(total / 2) - Math.floor(n / 2));
       v.seek(start);
       const forward = [];
-      for (let i = 0; i < n; i++) forward.push(timed(() => v.step(1)));
+      const ops = [];
+      for (let i = 0; i < n; i++) {
+        forward.push(timed(() => v.step(1)));
+        const st = v.state();
+        ops.push(`line ${st.line} (${st.op}, ${st.removed} removed, ${st.added} added, ${st.moved} moved)`);
+      }
+      const slowest = ops[forward.indexOf(Math.max(...forward))];
       const backward = [];
       for (let i = 0; i < n; i++) backward.push(timed(() => v.step(-1)));
       const jump = timed(() => v.seek(total));
       const first = timed(() => v.seek(0));
       const s = v.state();
-      return { forward, backward, jump, first, total, start, elements: s };
+      return { forward, backward, jump, first, total, start, slowest, elements: s.elements };
     }, steps);
     return { ready, presented, inPage, errors, ...result };
   } finally {
@@ -108,7 +114,8 @@ for (let r = 1; r <= runs; r++) {
       `step forward median ${ms(f.median)}, p95 ${ms(f.p95)}, max ${ms(f.max)}; ` +
       `back median ${ms(b.median)}, p95 ${ms(b.p95)}, max ${ms(b.max)} ` +
       `(${f.n} lines from position ${o.start} of ${o.total}); ` +
-      `jump to the end ${ms(o.jump)}, back to the start ${ms(o.first)}` +
+      `jump to the end ${ms(o.jump)}, back to the start ${ms(o.first)}; ` +
+      `slowest step forward: ${o.slowest}` +
       (o.errors.length ? `; page errors: ${o.errors.join(' | ')}` : ''),
   );
 }

@@ -6,9 +6,13 @@
 # literals (build/viewer/viewer_page.cpp), compiled into revmesh_viewer_page. With
 # -DREVMESH_VIEWER=OFF (no Node.js) the page is empty and `revmesh view` says so.
 if(REVMESH_VIEWER)
-  find_program(REVMESH_NODE NAMES node nodejs REQUIRED
-    DOC "Node.js (Debian: apt-get install nodejs; scripts/setup.sh installs it)")
-  find_program(REVMESH_NPM NAMES npm REQUIRED DOC "npm (Debian: apt-get install npm)")
+  find_program(REVMESH_NODE NAMES node nodejs DOC "Node.js, to build the viewer's page")
+  find_program(REVMESH_NPM NAMES npm DOC "npm, to install the viewer's packages")
+  if(NOT REVMESH_NODE OR NOT REVMESH_NPM)
+    message(FATAL_ERROR "the trace viewer needs Node.js >= 18 and npm to build: run "
+      "scripts/setup.sh (Debian: apt-get install nodejs npm), or configure with "
+      "-DREVMESH_VIEWER=OFF to build revmesh without `revmesh view`")
+  endif()
   execute_process(COMMAND ${REVMESH_NODE} --version OUTPUT_VARIABLE _node_version
     OUTPUT_STRIP_TRAILING_WHITESPACE)
   string(REGEX REPLACE "^v" "" _node_version "${_node_version}")
