@@ -81,7 +81,7 @@ async function once() {
       };
       const total = v.state().positions;
       const start = Math.max(0, Math.floor(total / 2) - Math.floor(n / 2));
-      v.seek(start);
+      timed(() => v.seek(start)); // and wait for its drawing, which is not a step
       const forward = [];
       const ops = [];
       for (let i = 0; i < n; i++) {
@@ -92,10 +92,14 @@ async function once() {
       const slowest = ops[forward.indexOf(Math.max(...forward))];
       const backward = [];
       for (let i = 0; i < n; i++) backward.push(timed(() => v.step(-1)));
+      // A deformation line moves thousands of vertices: the step onto the first one.
+      timed(() => v.seek(0));
+      const deform = timed(() => v.step(1));
+      const deformLine = v.state();
       const jump = timed(() => v.seek(total));
       const first = timed(() => v.seek(0));
       const s = v.state();
-      return { forward, backward, jump, first, total, start, slowest, elements: s.elements };
+      return { forward, backward, jump, first, total, start, slowest, deform, deformLine, elements: s.elements };
     }, steps);
     return { ready, presented, inPage, errors, ...result };
   } finally {
@@ -115,7 +119,8 @@ for (let r = 1; r <= runs; r++) {
       `back median ${ms(b.median)}, p95 ${ms(b.p95)}, max ${ms(b.max)} ` +
       `(${f.n} lines from position ${o.start} of ${o.total}); ` +
       `jump to the end ${ms(o.jump)}, back to the start ${ms(o.first)}; ` +
-      `slowest step forward: ${o.slowest}` +
+      `slowest step forward: ${o.slowest}; ` +
+      `onto line ${o.deformLine.line} (${o.deformLine.op}, ${o.deformLine.moved} vertices moved) ${ms(o.deform)}` +
       (o.errors.length ? `; page errors: ${o.errors.join(' | ')}` : ''),
   );
 }

@@ -60,7 +60,12 @@ class Viewer {
     for (const p of this.panels) p.rebuild(this.scale);
     this.update();
     // Once the first frame is out, prepare the shaders of the highlights.
-    requestAnimationFrame(() => setTimeout(() => this.panels.forEach((p) => p.warmUp()), 0));
+    requestAnimationFrame(() =>
+      setTimeout(() => {
+        for (const p of this.panels) p.warmUp();
+        this.render();
+      }, 0),
+    );
   }
 
   // ---- navigation ---------------------------------------------------------------------
@@ -139,7 +144,12 @@ class Viewer {
     for (const p of this.panels) p.rebuild(this.scale);
     this.update();
     // Once the first frame is out, prepare the shaders of the highlights.
-    requestAnimationFrame(() => setTimeout(() => this.panels.forEach((p) => p.warmUp()), 0));
+    requestAnimationFrame(() =>
+      setTimeout(() => {
+        for (const p of this.panels) p.warmUp();
+        this.render();
+      }, 0),
+    );
   }
   setClip(axis, t = this.clipT, flip = this.clipFlip) {
     this.clipAxis = axis;

@@ -532,7 +532,14 @@ export class Panel {
           : new THREE.Mesh(g, m);
       scene.add(o);
     }
+    // Drawn once too: a program's first use finishes its compilation (three.js then
+    // checks it); the views are drawn again right after, in the same frame.
     this.renderer.compile(scene, this.camera);
+    const [x, y, w, h] = this.rect();
+    this.renderer.setViewport(x, y, w, h);
+    this.renderer.setScissor(x, y, w, h);
+    this.renderer.setScissorTest(true);
+    this.renderer.render(scene, this.camera);
     g.dispose();
   }
   makeOverlayMaterials() {
