@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "reference/io.hpp"
+
 namespace revmesh {
 
 struct RunOptions {
@@ -23,6 +25,7 @@ struct RunOptions {
   bool no_control_mesh = false;
   bool undo = false;
   std::string trace;
+  bool view = false;  // then DIR/view.html of the run's trace (cli.cpp, reference/view.hpp)
   std::uint64_t seed = 0;
   std::string frames = "all";  // all | none | K
   std::string out = "out/run";
@@ -41,5 +44,8 @@ struct RunOutcome {
   std::int64_t steps_with_inverted = 0;
 };
 RunOutcome run_driver(const RunOptions& o);
+
+// The mesh a run starts from: builtin:bar (also for ""), builtin:rect, or a mesh file.
+io::RawMesh run_input_mesh(const std::string& mesh);
 
 }  // namespace revmesh
