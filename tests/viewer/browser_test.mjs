@@ -268,6 +268,10 @@ const cases = {
       check(after[0] < before[0] && after[0] > 1000, 'the clipped bar is smaller, and drawn', `${before} -> ${after}`);
       await hook(page, 'setMeasure', 0);
       equal((await state(page)).measure, 'quality', 'colour by quality');
+      // Focus on the insertion's elements, unclipped (the clip could hide what a line
+      // touches), and both views draw them.
+      await hook(page, 'setClip', 'none', 0.5);
+      await hook(page, 'gotoLine', k);
       await hook(page, 'focus');
       await drawn(page, 'focused');
     });
