@@ -28,8 +28,8 @@ install(FILES "${_revmesh_root}/include/revmesh/oracle.hpp" DESTINATION include/
 install(EXPORT revmeshTargets NAMESPACE revmesh:: DESTINATION ${REVMESH_INSTALL_CMAKEDIR})
 
 # Static libraries carry their PRIVATE dependencies into the link interface
-# ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib (mesh files), nlohmann_json
-# (traces). The package must define those targets for its consumers too.
+# ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib (mesh files), nlohmann_json and
+# simdjson (traces). The package must define those targets for its consumers too.
 get_target_property(_revmesh_type revmesh_predicates TYPE)
 if(_revmesh_type STREQUAL "STATIC_LIBRARY")
   set(REVMESH_STATIC ON)
@@ -45,6 +45,7 @@ find_dependency(Eigen3 3.3 NO_MODULE)
 if(@REVMESH_STATIC@)
   find_dependency(ZLIB)
   find_dependency(nlohmann_json 3)
+  find_dependency(simdjson)
   find_dependency(CGAL)
   find_dependency(PkgConfig)
   if(NOT TARGET PkgConfig::GMP)

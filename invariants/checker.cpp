@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "predicates/filter.hpp"
+
 namespace revmesh {
 
 const char* invariant_name(Invariant i) {
@@ -100,11 +102,21 @@ int sort_with_parity(std::array<VId, N>& a) {
   return swaps & 1;
 }
 
+// The exact orientation with the floating-point filter inlined (the checker's inner
+// loops call it millions of times); the exact fallback is predicates.cpp's.
+template <int D>
+int orient_inline(const double* const* p) {
+  if constexpr (D == 2)
+    return pred::filtered::orient2d(p[0], p[1], p[2]);
+  else
+    return pred::filtered::orient3d(p[0], p[1], p[2], p[3]);
+}
+
 template <int D>
 int orientation_of(const Mesh<D>& m, const Simplex<D>& s, Space sp) {
   const double* p[D + 1];
   for (int i = 0; i <= D; ++i) p[i] = m.position(sp, s[i]).data();
-  return pred::orient<D>(p);
+  return orient_inline<D>(p);
 }
 
 // Orientation of the simplex s with its vertex at local index k replaced by point q.
@@ -112,8 +124,57 @@ template <int D>
 int orientation_replacing(const Mesh<D>& m, const Simplex<D>& s, Space sp, int k, const double* q) {
   const double* p[D + 1];
   for (int i = 0; i <= D; ++i) p[i] = (i == k) ? q : m.position(sp, s[i]).data();
-  return pred::orient<D>(p);
+  return orient_inline<D>(p);
 }
+
+// The exact orientations of elements in one space, each computed at most once while the
+// memo lives: a check visits each element from up to D+1 vertex stars.
+template <int D>
+class OrientationMemo {
+ public:
+  OrientationMemo(const Mesh<D>& m, Space sp) : m_(m), sp_(sp), st_(storage(sp)) {
+    const std::size_t n = static_cast<std::size_t>(m.element_slots());
+    if (st_.stamp.size() < n) {
+      st_.stamp.resize(n, 0);
+      st_.sign.resize(n, 0);
+    }
+    if (++st_.generation == 0) {  // wrapped: start afresh
+      std::fill(st_.stamp.begin(), st_.stamp.end(), 0);
+      st_.generation = 1;
+    }
+    generation_ = st_.generation;
+  }
+  int sign(EId e) {
+    if (st_.stamp[e] != generation_) {
+      st_.stamp[e] = generation_;
+      st_.sign[e] = static_cast<std::int8_t>(orientation_of(m_, m_.element(e), sp_));
+    }
+    return st_.sign[e];
+  }
+  Space space() const { return sp_; }
+
+ private:
+  struct Storage {
+    std::vector<std::int8_t> sign;
+    std::vector<std::uint32_t> stamp;
+    std::uint32_t generation = 0;
+  };
+  static Storage& storage(Space sp) {
+    thread_local Storage st[2];
+    return st[sp == Space::world ? 0 : 1];
+  }
+  const Mesh<D>& m_;
+  Space sp_;
+  Storage& st_;
+  std::uint32_t generation_;
+};
+
+template <int D>
+struct Memos {
+  OrientationMemo<D>* world = nullptr;
+  OrientationMemo<D>* material = nullptr;
+  OrientationMemo<D>* of(Space sp) const { return sp == Space::world ? world : material; }
+};
 
 void add_orientation_violation(CheckReport& r, std::size_t cap, Space sp, int o, EId e,
                                const std::vector<std::int64_t>& verts) {
@@ -131,6 +192,9 @@ void add_orientation_violation(CheckReport& r, std::size_t cap, Space sp, int o,
 
 template <int D>
 bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding);
+template <int D>
+bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+                       int& winding, OrientationMemo<D>* memo);
 
 namespace {
 
@@ -145,7 +209,7 @@ namespace {
 // of all vertices of every element that changed (check_mesh: every vertex).
 template <int D, class NeighborFn>
 bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions& opt,
-                     CheckReport& r) {
+                     CheckReport& r, const std::vector<VId>* only_to) {
   if constexpr (D != 3) {
     return true;
   } else {
@@ -156,7 +220,10 @@ bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOp
     around.clear();
     for (EId e : star)
       for (VId w : m.element(e))
-        if (w > v) around.emplace_back(w, e);  // each edge once, from its smaller end
+        // Each edge once, from its smaller end; with only_to (sorted), only the edges to
+        // those vertices: an edge's fan changed only if a tet holding both ends did.
+        if (w > v && (!only_to || std::binary_search(only_to->begin(), only_to->end(), w)))
+          around.emplace_back(w, e);
     std::sort(around.begin(), around.end());
     reached.assign(around.size(), 0);
     for (std::size_t a = 0; a < around.size();) {
@@ -213,11 +280,12 @@ bool check_edge_fans(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOp
 // cone at v contains the ray from v through p.
 template <int D>
 void check_winding(const Mesh<D>& m, VId v, const CheckOptions& opt, CheckReport& r,
-                   bool interior_known = false);
+                   bool interior_known = false, const Memos<D>& memos = {});
 
 template <int D, class NeighborFn>
 void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions& opt,
-                CheckReport& r) {
+                CheckReport& r, const Memos<D>& memos = {},
+                const std::vector<VId>* fans_to = nullptr) {
   const auto& star = m.incident(v);
   if (star.empty()) return;
   // Connectivity by a walk across facets containing v. The star is sorted, so an
@@ -266,22 +334,23 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
     r.add(std::move(viol), opt.max_examples);
     return;
   }
-  if (!check_edge_fans<D>(m, v, neighbor, opt, r)) return;
+  if (!check_edge_fans<D>(m, v, neighbor, opt, r, fans_to)) return;
   if (boundary) return;
-  check_winding<D>(m, v, opt, r, /*interior_known=*/true);
+  check_winding<D>(m, v, opt, r, /*interior_known=*/true, memos);
 }
 
 // The winding part of check_star: an interior vertex's star covers its neighbourhood
 // once, in each space asked for.
 template <int D>
 void check_winding(const Mesh<D>& m, VId v, const CheckOptions& opt, CheckReport& r,
-                   bool interior_known) {
+                   bool interior_known, const Memos<D>& memos) {
   const auto& star = m.incident(v);
   if (star.empty() || (!interior_known && m.is_boundary_vertex(v))) return;
   for (Space sp : {Space::world, Space::material}) {
     if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
     int winding = 0;
-    if (!star_winding<D>(m, v, star, sp, winding)) continue;  // degenerate: reported as such
+    if (!star_winding_memo<D>(m, v, star, sp, winding, memos.of(sp)))
+      continue;  // a star element not positive: reported as such
     if (winding != 1) {
       Violation viol;
       viol.invariant = Invariant::I3_manifold;
@@ -302,10 +371,16 @@ void check_winding(const Mesh<D>& m, VId v, const CheckOptions& opt, CheckReport
 // if it cannot be decided because a star element is degenerate.
 template <int D>
 bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding) {
+  return star_winding_memo<D>(m, v, star, sp, winding, nullptr);
+}
+
+template <int D>
+bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+                       int& winding, OrientationMemo<D>* memo) {
   // Only a star of positive elements is judged: a non-positive element is already a
   // violation of I1 / I2 of its own, and with one the winding says nothing new.
   for (EId e : star)
-    if (orientation_of(m, m.element(e), sp) <= 0) return false;
+    if ((memo ? memo->sign(e) : orientation_of(m, m.element(e), sp)) <= 0) return false;
   // Try the centroids of the star elements in turn until one gives a generic ray.
   for (std::size_t t = 0; t < star.size(); ++t) {
     const Simplex<D>& s = m.element(star[t]);
@@ -390,7 +465,7 @@ void report_same_side(CheckReport& r, const CheckOptions& opt, const Facet<D>& k
 // boundary facets, which see it with opposite orientations.
 template <int D>
 void check_boundary_closed(const std::vector<Facet<D>>& boundary_facets, const CheckOptions& opt,
-                           CheckReport& r) {
+                           CheckReport& r, const std::vector<VId>* only_through = nullptr) {
   struct Ridge {
     std::array<VId, D - 1> key;
     int parity;
@@ -414,7 +489,12 @@ void check_boundary_closed(const std::vector<Facet<D>>& boundary_facets, const C
     std::size_t b = a;
     while (b < ridges.size() && ridges[b].key == ridges[a].key) ++b;
     const bool ok = (b - a == 2) && ridges[a].parity != ridges[a + 1].parity;
-    if (!ok) {
+    // With only_through (sorted), ridges through none of those vertices are not judged:
+    // the facet list is partial, complete only around them.
+    bool judged = !only_through;
+    for (std::size_t k = 0; k < D - 1 && !judged; ++k)
+      judged = std::binary_search(only_through->begin(), only_through->end(), ridges[a].key[k]);
+    if (!ok && judged) {
       Violation v;
       v.invariant = Invariant::I3_manifold;
       v.kind = "boundary_not_closed";
@@ -520,11 +600,13 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
   }
   check_boundary_closed<D>(boundary, opt, r);
   auto neighbor = [&](EId e, int i) { return adj[static_cast<std::size_t>(e) * (D + 1) + i]; };
+  OrientationMemo<D> world_memo(m, Space::world), material_memo(m, Space::material);
+  const Memos<D> memos{&world_memo, &material_memo};
   for (VId v = 0; v < m.vertex_slots(); ++v) {
     if (!m.vertex_alive(v)) continue;
     bool all_usable = true;
     for (EId e : m.incident(v)) all_usable = all_usable && usable[e];
-    if (all_usable) check_star<D>(m, v, neighbor, opt, r);
+    if (all_usable) check_star<D>(m, v, neighbor, opt, r, memos);
   }
   return r;
 }
@@ -623,16 +705,11 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
     if (k == 0 || keyed[k].first != keyed[k - 1].first) boundary.push_back(keyed[k].second);
   // Only ridges through a touched vertex are complete in this partial list: every
   // boundary facet holding such a ridge lies in that vertex's star.
-  CheckReport closed;
-  check_boundary_closed<D>(boundary, opt, closed);
-  for (const auto& v : closed.violations) {
-    bool touches = false;
-    for (auto id : v.vertices)
-      touches = touches || std::binary_search(verts.begin(), verts.end(), static_cast<VId>(id));
-    if (touches) r.add(v, opt.max_examples);
-  }
+  check_boundary_closed<D>(boundary, opt, r, &verts);
   auto neighbor = [&](EId e, int i) { return m.neighbor(e, i); };
-  for (VId v : verts) check_star<D>(m, v, neighbor, opt, r);
+  OrientationMemo<D> world_memo(m, Space::world), material_memo(m, Space::material);
+  const Memos<D> memos{&world_memo, &material_memo};
+  for (VId v : verts) check_star<D>(m, v, neighbor, opt, r, memos, &verts);
   // Stars whose elements are the same but some of whose vertices moved: only the winding
   // (of an interior vertex) can have changed.
   std::vector<VId> moved;
@@ -640,7 +717,7 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
     if (m.vertex_alive(v) && !std::binary_search(verts.begin(), verts.end(), v)) moved.push_back(v);
   std::sort(moved.begin(), moved.end());
   moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
-  for (VId v : moved) check_winding<D>(m, v, opt, r);
+  for (VId v : moved) check_winding<D>(m, v, opt, r, false, memos);
   return r;
 }
 
@@ -796,7 +873,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   bool boundary_vertex_moved = false;
   if (only_before.empty() && only_after.empty()) {
     std::vector<VId> on_boundary;
-    for (const auto& [key, parity] : rb) on_boundary.insert(on_boundary.end(), key.begin(), key.end());
+    for (const auto& [key, parity] : rb)
+      on_boundary.insert(on_boundary.end(), key.begin(), key.end());
     std::sort(on_boundary.begin(), on_boundary.end());
     for (VId v : fp.moved)
       boundary_vertex_moved =

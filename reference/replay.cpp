@@ -4,11 +4,12 @@
 // result (check_operation, then the shape the op's name promises).
 #include "reference/replay.hpp"
 
+#include <simdjson.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 
@@ -20,8 +21,6 @@
 namespace revmesh {
 
 namespace {
-
-using nlohmann::json;
 
 // ---- reading ------------------------------------------------------------------------
 
@@ -42,69 +41,96 @@ struct TraceLine {
   std::vector<VertexEntry<D>> new_vertices, moved;
 };
 
+// The reader uses simdjson's DOM parser (one parser, reused for every line): it is
+// several times faster than building an nlohmann::json tree, and parses numbers to the
+// correctly rounded double, so coordinates written in shortest round-trip form read back
+// bit for bit.
+using Element = simdjson::dom::element;
+
 // A vertex id: a JSON integer in [0, 2^31 - 1).
-VId read_id(const json& j, const std::string& where) {
-  if (!j.is_number_integer()) throw Unreadable(where + ": a vertex id must be an integer");
-  if (j.is_number_unsigned()
-          ? j.get<std::uint64_t>() >= std::numeric_limits<VId>::max()
-          : (j.get<std::int64_t>() < 0 || j.get<std::int64_t>() >= std::numeric_limits<VId>::max()))
-    throw Unreadable(where + ": vertex id " + j.dump() + " is out of range");
-  return static_cast<VId>(j.get<std::int64_t>());
+VId read_id(Element j, const std::string& where) {
+  std::int64_t i;
+  std::uint64_t u;
+  if (j.get_int64().get(i) == simdjson::SUCCESS) {
+    if (i < 0 || i >= std::numeric_limits<VId>::max())
+      throw Unreadable(where + ": vertex id " + std::to_string(i) + " is out of range");
+    return static_cast<VId>(i);
+  }
+  if (j.get_uint64().get(u) == simdjson::SUCCESS)
+    throw Unreadable(where + ": vertex id " + std::to_string(u) + " is out of range");
+  throw Unreadable(where + ": a vertex id must be an integer");
 }
 
-// D finite numbers. (JSON has no NaN or infinity; an overflowing literal like 1e999
-// parses to infinity and is refused here.)
+// D finite numbers. (JSON has no NaN or infinity; an overflowing literal like 1e999 is
+// refused by the parser already.)
 template <int D>
-Point<D> read_point(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != static_cast<std::size_t>(D))
+Point<D> read_point(Element j, const std::string& where) {
+  simdjson::dom::array a;
+  if (j.get_array().get(a) != simdjson::SUCCESS || a.size() != static_cast<std::size_t>(D))
     throw Unreadable(where + ": expected an array of " + std::to_string(D) + " numbers");
   Point<D> p;
-  for (int k = 0; k < D; ++k) {
-    if (!j[k].is_number()) throw Unreadable(where + ": coordinates must be numbers");
-    p[k] = j[k].get<double>();
-    if (!std::isfinite(p[k])) throw Unreadable(where + ": coordinate is not finite");
+  int k = 0;
+  for (Element x : a) {
+    double d;
+    if (!x.is_number() || x.get_double().get(d) != simdjson::SUCCESS)
+      throw Unreadable(where + ": coordinates must be numbers");
+    if (!std::isfinite(d)) throw Unreadable(where + ": coordinate is not finite");
+    p[k++] = d;
   }
   return p;
 }
 
 template <int D>
-std::vector<Simplex<D>> read_simplices(const json& obj, const char* key) {
+std::vector<Simplex<D>> read_simplices(simdjson::dom::object obj, const char* key) {
   std::vector<Simplex<D>> out;
-  if (!obj.contains(key)) return out;
-  const json& a = obj[key];
+  Element a;
+  if (obj.at_key(key).get(a) != simdjson::SUCCESS) return out;
   const std::string where = std::string("\"") + key + "\"";
-  if (!a.is_array()) throw Unreadable(where + " must be an array of elements");
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::string w = where + "[" + std::to_string(i) + "]";
-    if (!a[i].is_array() || a[i].size() != static_cast<std::size_t>(D + 1))
+  simdjson::dom::array arr;
+  if (a.get_array().get(arr) != simdjson::SUCCESS)
+    throw Unreadable(where + " must be an array of elements");
+  std::size_t i = 0;
+  for (Element el : arr) {
+    const std::string w = where + "[" + std::to_string(i++) + "]";
+    simdjson::dom::array ids;
+    if (el.get_array().get(ids) != simdjson::SUCCESS ||
+        ids.size() != static_cast<std::size_t>(D + 1))
       throw Unreadable(w + ": an element is an array of " + std::to_string(D + 1) + " vertex ids");
     Simplex<D> s;
-    for (int k = 0; k <= D; ++k) s[k] = read_id(a[i][k], w);
+    int k = 0;
+    for (Element id : ids) s[k++] = read_id(id, w);
     out.push_back(s);
   }
   return out;
 }
 
 template <int D>
-std::vector<VertexEntry<D>> read_vertices(const json& obj, const char* key, bool need_both) {
+std::vector<VertexEntry<D>> read_vertices(simdjson::dom::object obj, const char* key,
+                                          bool need_both) {
   std::vector<VertexEntry<D>> out;
-  if (!obj.contains(key)) return out;
-  const json& a = obj[key];
+  Element a;
+  if (obj.at_key(key).get(a) != simdjson::SUCCESS) return out;
   const std::string where = std::string("\"") + key + "\"";
-  if (!a.is_array()) throw Unreadable(where + " must be an array of vertices");
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::string w = where + "[" + std::to_string(i) + "]";
-    if (!a[i].is_object() || !a[i].contains("id"))
+  simdjson::dom::array arr;
+  if (a.get_array().get(arr) != simdjson::SUCCESS)
+    throw Unreadable(where + " must be an array of vertices");
+  std::size_t i = 0;
+  for (Element el : arr) {
+    const std::string w = where + "[" + std::to_string(i++) + "]";
+    simdjson::dom::object vo;
+    Element id;
+    if (el.get_object().get(vo) != simdjson::SUCCESS ||
+        vo.at_key("id").get(id) != simdjson::SUCCESS)
       throw Unreadable(w + ": a vertex is an object with an \"id\"");
     VertexEntry<D> v;
-    v.id = read_id(a[i]["id"], w + ".id");
+    v.id = read_id(id, w + ".id");
     for (const char* space : {"world", "material"}) {
-      if (!a[i].contains(space)) {
+      Element pos;
+      if (vo.at_key(space).get(pos) != simdjson::SUCCESS) {
         if (need_both) throw Unreadable(w + ": a new vertex needs \"world\" and \"material\"");
         continue;
       }
-      (std::string(space) == "world" ? v.world : v.material) =
-          read_point<D>(a[i][space], w + "." + space);
+      (std::string(space) == "world" ? v.world : v.material) = read_point<D>(pos, w + "." + space);
     }
     out.push_back(v);
   }
@@ -113,20 +139,24 @@ std::vector<VertexEntry<D>> read_vertices(const json& obj, const char* key, bool
 
 template <int D>
 TraceLine<D> read_line(const std::string& text) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {  // syntax errors, and numbers that overflow
-    throw Unreadable(std::string("malformed JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw Unreadable("a trace line is a JSON object");
-  if (!j.contains("op") || !j["op"].is_string()) throw Unreadable("\"op\" must be a string");
+  thread_local simdjson::dom::parser parser;
+  Element j;
+  if (const auto error = parser.parse(text).get(j); error != simdjson::SUCCESS)
+    throw Unreadable(std::string("malformed JSON: ") + simdjson::error_message(error));
+  simdjson::dom::object obj;
+  if (j.get_object().get(obj) != simdjson::SUCCESS)
+    throw Unreadable("a trace line is a JSON object");
+  std::string_view op;
+  Element op_value;
+  if (obj.at_key("op").get(op_value) != simdjson::SUCCESS ||
+      op_value.get_string().get(op) != simdjson::SUCCESS)
+    throw Unreadable("\"op\" must be a string");
   TraceLine<D> t;
-  t.op = j["op"].get<std::string>();
-  t.remove = read_simplices<D>(j, "remove");
-  t.add = read_simplices<D>(j, "add");
-  t.new_vertices = read_vertices<D>(j, "new_vertices", true);
-  t.moved = read_vertices<D>(j, "moved", false);
+  t.op = std::string(op);
+  t.remove = read_simplices<D>(obj, "remove");
+  t.add = read_simplices<D>(obj, "add");
+  t.new_vertices = read_vertices<D>(obj, "new_vertices", true);
+  t.moved = read_vertices<D>(obj, "moved", false);
   return t;
 }
 

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -387,6 +390,28 @@ TEST(ReplayRuns, RevmeshTracesReplayCleanly3D) {
       EXPECT_TRUE(r.restored) << r.restore_difference;
     }
     for (const auto& l : r.results) EXPECT_TRUE(l.kind.empty()) << l.line << " " << l.kind;
+  }
+  // Replayed forward, the trace rebuilds the run's final mesh bit for bit: every number
+  // in it reads back as the double that was written.
+  {
+    Mesh<3> m = to_mesh<3>(io::read_mesh(o.mesh));
+    std::ifstream trace(o.trace);
+    ASSERT_TRUE(replay(m, trace).ok());
+    const io::RawMesh got = to_raw(m, true);
+    const io::RawMesh want = io::read_mesh((dir / "out" / "final.vtu").string());
+    ASSERT_EQ(got.world.size(), want.world.size());
+    for (std::size_t i = 0; i < got.world.size(); ++i) {
+      EXPECT_EQ(std::memcmp(&got.world[i], &want.world[i], sizeof(double)), 0) << i;
+      EXPECT_EQ(std::memcmp(&got.material[i], &want.material[i], sizeof(double)), 0) << i;
+    }
+    auto cells = [](const io::RawMesh& r) {
+      std::vector<std::array<std::int32_t, 4>> c(r.num_cells());
+      for (std::size_t e = 0; e < c.size(); ++e)
+        for (int k = 0; k < 4; ++k) c[e][k] = r.cells[4 * e + k];
+      std::sort(c.begin(), c.end());
+      return c;
+    };
+    EXPECT_EQ(cells(got), cells(want));
   }
   std::ifstream in(o.trace);
   for (std::string line; std::getline(in, line);) {
