@@ -548,58 +548,91 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
   }
   if (!opt.manifold) return r;
 
-  // Facets: sort all (sorted key, element) records; groups of one are boundary, of two
-  // interior (opposite parities required), of three or more a violation.
-  std::vector<FacetRecord<D>> recs;
-  recs.reserve(static_cast<std::size_t>(m.num_elements()) * (D + 1));
+  // Incidence: every vertex's list holds, in increasing order, exactly the alive elements
+  // containing it (the facet walk below and the star checks rely on it).
+  std::size_t expected = 0, listed = 0;
+  bool incidence_ok = true;
   for (EId e = 0; e < n; ++e) {
-    if (!usable[e]) continue;
-    for (int i = 0; i <= D; ++i) {
-      FacetRecord<D> fr{m.facet(e, i), e, static_cast<std::int8_t>(i), 0};
-      fr.parity = static_cast<std::int8_t>(sort_with_parity(fr.key));
-      recs.push_back(fr);
-    }
+    if (!m.element_alive(e)) continue;
+    Simplex<D> s = m.element(e);
+    std::sort(s.begin(), s.end());
+    expected += static_cast<std::size_t>(std::unique(s.begin(), s.end()) - s.begin());
   }
-  std::sort(recs.begin(), recs.end());
-  std::vector<EId> adj(static_cast<std::size_t>(n) * (D + 1), kNone);
+  for (VId v = 0; v < m.vertex_slots() && incidence_ok; ++v) {
+    if (!m.vertex_alive(v)) {
+      incidence_ok = m.incident(v).empty();
+      continue;
+    }
+    const auto& list = m.incident(v);
+    listed += list.size();
+    for (std::size_t k = 0; k < list.size() && incidence_ok; ++k)
+      incidence_ok = m.element_alive(list[k]) && m.local_index(list[k], v) >= 0 &&
+                     (k == 0 || list[k - 1] < list[k]);
+  }
+  if (!incidence_ok || listed != expected) {
+    Violation v;
+    v.invariant = Invariant::data_structure;
+    v.kind = "incidence";
+    v.message = "the vertices' incidence lists do not list exactly the elements containing them";
+    r.add(std::move(v), opt.max_examples);
+    return r;
+  }
+  // Facets, grouped by their smallest vertex v: each is found once, among the facets of
+  // v's star, and sorted there (never a list of all facets: memory stays small). Groups of
+  // one are boundary, of two interior (opposite parities required), of three or more a
+  // violation. The mesh's own adjacency must agree with these groups (delaunator-style
+  // involution): one neighbour across a facet of two elements, none otherwise.
   std::vector<Facet<D>> boundary;
-  for (std::size_t a = 0; a < recs.size();) {
-    std::size_t b = a;
-    while (b < recs.size() && recs[b].key == recs[a].key) ++b;
-    if (b - a == 1) {
-      boundary.push_back(m.facet(recs[a].e, recs[a].i));
-    } else if (b - a == 2) {
-      const auto &x = recs[a], &y = recs[a + 1];
-      if (x.parity == y.parity) report_same_side<D>(r, opt, x.key, x.e, y.e);
-      adj[static_cast<std::size_t>(x.e) * (D + 1) + x.i] = y.e;
-      adj[static_cast<std::size_t>(y.e) * (D + 1) + y.i] = x.e;
-    } else {
-      std::vector<EId> es;
-      for (std::size_t k = a; k < b; ++k) es.push_back(recs[k].e);
-      report_facet_group<D>(r, opt, recs[a].key, es);
-    }
-    a = b;
-  }
-  recs.clear();
-  recs.shrink_to_fit();
-  // The mesh's own adjacency must agree with the facets (delaunator-style involution).
-  for (EId e = 0; e < n; ++e) {
-    if (!usable[e]) continue;
-    for (int i = 0; i <= D; ++i)
-      if (m.neighbor(e, i) != adj[static_cast<std::size_t>(e) * (D + 1) + i]) {
-        Violation v;
-        v.invariant = Invariant::data_structure;
-        v.kind = "adjacency";
-        v.elements = {e};
-        v.message = "stored neighbour " + std::to_string(m.neighbor(e, i)) + " of element " +
-                    std::to_string(e) + " across facet " + std::to_string(i) +
-                    " disagrees with the facets (" +
-                    std::to_string(adj[static_cast<std::size_t>(e) * (D + 1) + i]) + ")";
-        r.add(std::move(v), opt.max_examples);
+  auto adjacency_violation = [&](EId e, int i, EId want) {
+    Violation v;
+    v.invariant = Invariant::data_structure;
+    v.kind = "adjacency";
+    v.elements = {e};
+    v.message = "stored neighbour " + std::to_string(m.neighbor(e, i)) + " of element " +
+                std::to_string(e) + " across facet " + std::to_string(i) +
+                " disagrees with the facets (" + std::to_string(want) + ")";
+    r.add(std::move(v), opt.max_examples);
+  };
+  thread_local std::vector<FacetRecord<D>> recs;
+  for (VId v = 0; v < m.vertex_slots(); ++v) {
+    if (!m.vertex_alive(v)) continue;
+    recs.clear();
+    for (EId e : m.incident(v)) {
+      if (!usable[e]) continue;
+      for (int i = 0; i <= D; ++i) {
+        FacetRecord<D> fr{m.facet(e, i), e, static_cast<std::int8_t>(i), 0};
+        fr.parity = static_cast<std::int8_t>(sort_with_parity(fr.key));
+        if (fr.key[0] == v) recs.push_back(fr);  // v is the facet's smallest vertex
       }
+    }
+    std::sort(recs.begin(), recs.end());
+    for (std::size_t a = 0; a < recs.size();) {
+      std::size_t b = a;
+      while (b < recs.size() && recs[b].key == recs[a].key) ++b;
+      if (b - a == 1) {
+        boundary.push_back(m.facet(recs[a].e, recs[a].i));
+        if (m.neighbor(recs[a].e, recs[a].i) != kNone)
+          adjacency_violation(recs[a].e, recs[a].i, kNone);
+      } else if (b - a == 2) {
+        const auto &x = recs[a], &y = recs[a + 1];
+        if (x.parity == y.parity) report_same_side<D>(r, opt, x.key, x.e, y.e);
+        if (m.neighbor(x.e, x.i) != y.e) adjacency_violation(x.e, x.i, y.e);
+        if (m.neighbor(y.e, y.i) != x.e) adjacency_violation(y.e, y.i, x.e);
+      } else {
+        std::vector<EId> es;
+        for (std::size_t k = a; k < b; ++k) {
+          es.push_back(recs[k].e);
+          if (m.neighbor(recs[k].e, recs[k].i) != kNone)
+            adjacency_violation(recs[k].e, recs[k].i, kNone);
+        }
+        report_facet_group<D>(r, opt, recs[a].key, es);
+      }
+      a = b;
+    }
   }
   check_boundary_closed<D>(boundary, opt, r);
-  auto neighbor = [&](EId e, int i) { return adj[static_cast<std::size_t>(e) * (D + 1) + i]; };
+  // (The mesh's adjacency, now known to agree with the facets or reported.)
+  auto neighbor = [&](EId e, int i) { return m.neighbor(e, i); };
   OrientationMemo<D> world_memo(m, Space::world), material_memo(m, Space::material);
   const Memos<D> memos{&world_memo, &material_memo};
   for (VId v = 0; v < m.vertex_slots(); ++v) {

@@ -23,6 +23,9 @@
 
 namespace revmesh {
 
+template <int E>
+struct MeshTestAccess;
+
 template <int D>
 class Mesh {
  public:
@@ -133,6 +136,10 @@ class Mesh {
   std::string first_difference(const Mesh& other) const;
 
  private:
+  // Tests reach the derived structures through this (tests/invariants/test_checker.cpp:
+  // corrupting them on purpose shows that the checker notices).
+  template <int E>
+  friend struct MeshTestAccess;
   void link(EId e);    // sets adjacency of e and its neighbours, adds e to incidence
   void unlink(EId e);  // the reverse
   VId fewest_incident(const Facet<D>& f) const;

@@ -42,36 +42,35 @@ Mesh<D> Mesh<D>::from_soup(std::vector<Point<D>> world, std::vector<Point<D>> ma
       if (list.empty() || list.back() != e) list.push_back(e);  // repeated vertex: once
     }
   }
-  // Adjacency: sort all facets by their vertex ids; a facet found exactly twice links
-  // its two elements. Elements with a repeated vertex take no part (see link()).
-  struct Rec {
-    Facet<D> key;
-    EId e;
-    int i;
-  };
-  std::vector<Rec> recs;
-  recs.reserve(m.elements_.size() * kVerts);
+  // Adjacency: a facet held by exactly two elements links them. Each facet's holders are
+  // found in the incidence list of its vertex with the fewest elements (as link() does),
+  // so no list of all facets is built: memory stays at the mesh's own size. Elements with
+  // a repeated vertex take no part (see link()).
+  m.adjacency_.assign(m.elements_.size(), {});
+  for (auto& a : m.adjacency_) a.fill(kNone);
   for (EId e = 0; e < m.element_slots(); ++e) {
     if (has_repeated_vertex<D>(m.elements_[e])) continue;
     for (int i = 0; i < kVerts; ++i) {
-      Facet<D> f = m.facet(e, i);
-      std::sort(f.begin(), f.end());
-      recs.push_back({f, e, i});
+      if (m.adjacency_[e][i] != kNone) continue;  // linked from the other side
+      const Facet<D> f = m.facet(e, i);
+      const VId w = m.fewest_incident(f);
+      EId other = kNone;
+      int found = 0;
+      for (EId g : m.incident_[w]) {
+        if (g == e) continue;
+        const Simplex<D>& t = m.elements_[g];
+        bool holds = true;
+        for (int k = 0; k < D && holds; ++k)
+          if (f[k] != w) holds = std::find(t.begin(), t.end(), f[k]) != t.end();
+        if (!holds || has_repeated_vertex<D>(t)) continue;
+        other = g;
+        if (++found > 1) break;
+      }
+      if (found == 1) {
+        m.adjacency_[e][i] = other;
+        m.adjacency_[other][m.local_opposite(other, f)] = e;
+      }
     }
-  }
-  std::sort(recs.begin(), recs.end(), [](const Rec& a, const Rec& b) {
-    return a.key < b.key || (a.key == b.key && a.e < b.e);
-  });
-  m.adjacency_.assign(m.elements_.size(), {});
-  for (auto& a : m.adjacency_) a.fill(kNone);
-  for (std::size_t a = 0; a < recs.size();) {
-    std::size_t b = a;
-    while (b < recs.size() && recs[b].key == recs[a].key) ++b;
-    if (b - a == 2) {
-      m.adjacency_[recs[a].e][recs[a].i] = recs[a + 1].e;
-      m.adjacency_[recs[a + 1].e][recs[a + 1].i] = recs[a].e;
-    }
-    a = b;
   }
   return m;
 }

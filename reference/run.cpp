@@ -56,11 +56,11 @@ class Driver {
  public:
   Driver(const RunOptions& o, io::RawMesh raw)
       : o_(o),
-        input_(to_mesh<D>(raw)),
-        m_(input_),
+        input_(std::move(raw)),
+        m_(to_mesh<D>(input_)),
         measure_(measure_config()),
         remesher_(m_, measure_, remesh_config(), tracer()),
-        phi_(o.deform, amount(), input_) {}
+        phi_(o.deform, amount(), m_) {}
 
   RunOutcome run();
 
@@ -107,7 +107,9 @@ class Driver {
   bool frame_wanted(int k) const;
 
   RunOptions o_;
-  Mesh<D> input_;
+  // The input as read: all that --undo needs to compare with (the mesh built from it is a
+  // pure function of it), at a fraction of a mesh's memory.
+  io::RawMesh input_;
   Mesh<D> m_;
   Measure<D> measure_;
   Remesher<D> remesher_;
@@ -265,7 +267,7 @@ RunOutcome Driver<D>::run() {
   const auto t_start = Clock::now();
   RunOutcome out;
   CheckOptions copt;
-  const CheckReport input_report = check_mesh(input_, copt);
+  const CheckReport input_report = check_mesh(m_, copt);
   if (!input_report.ok()) {
     print_error(o_.mesh + ": input mesh is not valid: " + input_report.summary());
     out.exit_code = kExitInvalid;
@@ -321,14 +323,15 @@ RunOutcome Driver<D>::run() {
   }
   if (o_.undo && out.exit_code != kExitBug) {
     m_.undo_to(0);
-    out.restored = m_.identical(input_);
+    const Mesh<D> input = to_mesh<D>(input_);
+    out.restored = m_.identical(input);
     io::write_mesh(o_.out + "/restored.vtu", to_raw(m_, true));
     if (o_.no_control_mesh)
       std::cerr << "revmesh: warning: without the control mesh revmesh cannot guarantee "
                    "restoration (material space was not kept valid); the journal undo "
                 << (out.restored ? "did" : "did not") << " restore the input bit-for-bit\n";
     if (!out.restored) {
-      error_ = "undo did not restore the input bit-for-bit: " + m_.first_difference(input_);
+      error_ = "undo did not restore the input bit-for-bit: " + m_.first_difference(input);
       out.exit_code = kExitBug;
     }
   }

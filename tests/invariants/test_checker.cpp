@@ -186,3 +186,30 @@ TEST(Checker, TotalMeasureIsExact) {
   for (int i = 0; i < 5; ++i) five.add_tetrahedron(o, x, y, z);
   EXPECT_FALSE(total_measure(m, Space::world) == five);
 }
+
+namespace revmesh {
+// Corrupts a mesh's derived structures, which no mutator would ever do.
+template <int D>
+struct MeshTestAccess {
+  static void drop_from_incidence(Mesh<D>& m, VId v, EId e) {
+    auto& list = m.incident_[v];
+    list.erase(std::find(list.begin(), list.end(), e));
+  }
+  static void set_neighbor(Mesh<D>& m, EId e, int i, EId g) { m.adjacency_[e][i] = g; }
+};
+}  // namespace revmesh
+
+// The data-structure checks of check_mesh: a vertex's incidence list missing one of its
+// elements, and a stored neighbour that disagrees with the facets.
+TEST(CheckMesh, ReportsBrokenIncidenceAndAdjacency) {
+  Mesh<2> m = fixtures::grid2(3, 3);
+  ASSERT_TRUE(check_mesh(m).ok());
+  Mesh<2> a = m;
+  MeshTestAccess<2>::drop_from_incidence(a, a.element(0)[0], 0);
+  EXPECT_TRUE(check_mesh(a).has("incidence"));
+  Mesh<2> b = m;
+  const EId other = b.neighbor(0, 0) == kNone ? b.neighbor(0, 1) : b.neighbor(0, 0);
+  const int i = b.neighbor(0, 0) == kNone ? 0 : 1;  // a boundary or the other facet
+  MeshTestAccess<2>::set_neighbor(b, 0, i, other);
+  EXPECT_TRUE(check_mesh(b).has("adjacency"));
+}
