@@ -768,6 +768,19 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
 
 namespace {
 
+// The vertices every simplex of ss holds (sorted).
+template <int D>
+std::vector<VId> common_vertices(const std::vector<Simplex<D>>& ss) {
+  if (ss.empty()) return {};
+  std::vector<VId> out(ss[0].begin(), ss[0].end());
+  std::sort(out.begin(), out.end());
+  for (const auto& s : ss)
+    out.erase(std::remove_if(out.begin(), out.end(),
+                             [&](VId v) { return std::find(s.begin(), s.end(), v) == s.end(); }),
+              out.end());
+  return out;
+}
+
 // Oriented facets appearing once in a set of simplices (the region's boundary), as
 // (sorted key, parity) pairs.
 template <int D>
@@ -969,7 +982,32 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   for (const auto& s : fp.added) changed.insert(changed.end(), s.begin(), s.end());
   for (const auto& s : fp.removed) changed.insert(changed.end(), s.begin(), s.end());
   for (const auto& s : survivors) moved.insert(moved.end(), s.begin(), s.end());
-  const CheckReport local = check_region(m, after_ids, changed, moved, opt);
+  // Material injectivity, certified: if the material mesh was valid before, the region
+  // before (removed elements and survivors) all share one vertex u, so it lies in u's
+  // star, whose cones at u do not overlap: the region is embedded, covering each point at
+  // most once. The new region has the same oriented boundary, so it covers every point
+  // exactly as often (a chain's covering number is fixed by its boundary), and all its
+  // elements are positive (checked above): it is embedded too. If moreover every vertex of
+  // the new elements is a vertex of the old region or a new vertex, then near any vertex w
+  // of the new region only the elements holding w cover points, before and after, so w's
+  // star covers its neighbourhood as often after as before: once (a new vertex: as often
+  // as the old region covered its point, once). Then the material windings need not be
+  // computed. (The boundary must be the same facets at the same positions: `certified`.)
+  CheckOptions local_opt = opt;
+  if (opt.material_valid_before && certified && !r.has(Invariant::I1_material)) {
+    std::vector<Simplex<D>> region = fp.removed;
+    region.insert(region.end(), survivors.begin(), survivors.end());
+    std::vector<VId> known;
+    for (const auto& s : region) known.insert(known.end(), s.begin(), s.end());
+    known.insert(known.end(), fp.new_vertices.begin(), fp.new_vertices.end());
+    std::sort(known.begin(), known.end());
+    bool own_vertices = true;
+    for (const auto& s : fp.added)
+      for (VId v : s)
+        own_vertices = own_vertices && std::binary_search(known.begin(), known.end(), v);
+    if (own_vertices && !common_vertices<D>(region).empty()) local_opt.material = false;
+  }
+  const CheckReport local = check_region(m, after_ids, changed, moved, local_opt);
   CheckReport kept;
   for (const auto& v : local.violations)
     if (v.invariant != Invariant::I1_material && v.invariant != Invariant::I2_world)

@@ -43,6 +43,12 @@ struct CheckOptions {
   bool material = true;           // check I1 (and star injectivity) in material space
   bool manifold = true;           // check I3
   std::size_t max_examples = 20;  // violations kept per kind (all are counted)
+  // check_operation only: the mesh satisfied I1 and I3 in material space before the
+  // operation (as it does after every checked operation of a run or a replay). Then the
+  // material winding of the stars an operation touches is certified without computing
+  // it when the operation's region lies in the star of one vertex and keeps its boundary
+  // (see check_operation).
+  bool material_valid_before = false;
 };
 
 class CheckReport {

@@ -286,7 +286,13 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
   if (cfg_.verify != VerifyMode::off && top_level) {
     const CheckReport rep = cfg_.verify == VerifyMode::full
                                 ? check_mesh(m_, CheckOptions{true, true, true, 5})
-                                : check_operation(m_, fp);
+                                : check_operation(m_, fp, [&] {
+                                    CheckOptions o;
+                                    // With the control mesh, material space is valid at
+                                    // all times (every kept change was checked).
+                                    o.material_valid_before = cfg_.control_mesh;
+                                    return o;
+                                  }());
     // In full mode world elements left inverted by the deformation are not this
     // operation's fault; only what it could have caused counts.
     CheckReport relevant;

@@ -501,6 +501,8 @@ ReplayLine judge_line(const Mesh<D>& m, const TraceLine<D>& t, std::size_t mark,
   if (t.op != "deform") {
     CheckOptions copt;
     copt.max_examples = opt.max_examples;
+    // Every line so far was checked, and the start too (in material space).
+    copt.material_valid_before = opt.check_start;
     const CheckReport rep = check_operation(m, footprint_since(m, mark), copt);
     if (!rep.ok()) {
       ReplayLine r = from_violation(rep.violations.front());
