@@ -49,12 +49,13 @@ int count_world_nonpositive(const Mesh<D>& m) {
 }
 
 // One random operation at a random place. Returns its reason. Kinds: 0 flip (2D) /
-// edge removal (3D), 1 contraction, 2 insertion, 3 smoothing, 4 2-3 flip (3D).
+// edge removal (3D), 1 contraction, 2 insertion, 3 smoothing, 4 2-3 flip (3D), 5 face
+// removal (3D: the better of a 2-3 flip and a multi-face removal).
 template <int D>
 Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind) {
   // gen::inRange scales its range with RapidCheck's size, which would make the later
   // kinds (the 2-3 flip) rare; at the nominal size every kind is equally likely.
-  kind = *rc::gen::resize(rc::kNominalSize, rc::gen::inRange(0, D == 2 ? 4 : 5));
+  kind = *rc::gen::resize(rc::kNominalSize, rc::gen::inRange(0, D == 2 ? 4 : 6));
   std::vector<EId> alive;
   for (EId e = 0; e < m.element_slots(); ++e)
     if (m.element_alive(e)) alive.push_back(e);
@@ -87,14 +88,15 @@ Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind) {
     default:
       if constexpr (D == 3) {
         const Facet<3> f = m.facet(e, i);
-        return r.flip23(f[0], f[1], f[2]);
+        return kind == 4 ? r.flip23(f[0], f[1], f[2]) : r.remove_face(f[0], f[1], f[2]);
       }
       return Reason::ok;
   }
 }
 
 const char* kind_name(int dim, int k) {
-  static const char* names[] = {"flip", "contraction", "insertion", "smoothing", "flip23"};
+  static const char* names[] = {"flip",      "contraction", "insertion",
+                                "smoothing", "flip23",      "face_removal"};
   return dim == 3 && k == 0 ? "edge_removal" : names[k];
 }
 

@@ -40,7 +40,8 @@ void Remesher<D>::merge_touched(std::vector<EId>& A) const {
 
 // Algorithm 2 (2D): try to flip every edge of A; keep a flip only if it improves.
 // Algorithm 4 (3D): for every tet of A, try to remove each of its edges (3-2 flip or
-// edge removal); if none went, try a 2-3 flip of each of its faces.
+// edge removal); if none went, try to remove each of its faces (the better of a 2-3 flip
+// and a multi-face removal).
 template <int D>
 bool Remesher<D>::topological_pass(std::vector<EId>& A) {
   bool changed = false;
@@ -67,7 +68,7 @@ bool Remesher<D>::topological_pass(std::vector<EId>& A) {
         }
       for (int i = 0; i < 4 && !removed; ++i) {
         const Facet<3> f = m_.facet(t, i);
-        const Reason r = flip23(f[0], f[1], f[2]);
+        const Reason r = remove_face(f[0], f[1], f[2]);  // a 2-3 flip or a multi-face removal
         in_pass(Pass::topological, r);
         removed = r == Reason::ok;
       }

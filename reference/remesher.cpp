@@ -20,6 +20,8 @@ const char* reason_name(Reason r) {
       return "no_such_edge";
     case Reason::boundary_edge:
       return "boundary_edge";
+    case Reason::boundary_face:
+      return "boundary_face";
     case Reason::boundary_vertex:
       return "boundary_vertex";
     case Reason::boundary_not_straight:
@@ -58,6 +60,8 @@ const char* op_name(Op op) {
       return "flip32";
     case Op::edge_removal:
       return "edge_removal";
+    case Op::multi_face_removal:
+      return "multi_face_removal";
     case Op::contraction:
       return "contraction";
     case Op::insertion:
@@ -122,7 +126,7 @@ Reason RejectionMemory::recall(const Key& k) const {
     if (e.time == 0) return Reason::ok;
     if (!(e.key == k)) continue;
     if (e.time < forget_before_) return Reason::ok;
-    for (VId v : k.v)
+    for (VId v : e.watch)
       if (v != kNone && static_cast<std::size_t>(v) < changed_.size() && changed_[v] >= e.time)
         return Reason::ok;
     return e.reason;
@@ -140,7 +144,7 @@ void RejectionMemory::insert(const Entry& entry) {
   }
 }
 
-void RejectionMemory::remember(const Key& k, Reason r) {
+void RejectionMemory::remember(const Key& k, Reason r, const Watch& watch) {
   if (2 * (used_ + 1) > table_.size()) {
     // Grow (or just drop what a new step made stale), keeping the current entries with
     // their times.
@@ -155,7 +159,7 @@ void RejectionMemory::remember(const Key& k, Reason r) {
     for (const Entry& e : old)
       if (e.time >= forget_before_) insert(e);
   }
-  insert({k, clock_, r});
+  insert({k, clock_, r, watch});
 }
 
 void RejectionMemory::touch(VId v) {
@@ -213,6 +217,12 @@ bool Remesher<D>::recalled(const RejectionMemory::Key& k, Reason& r) {
 // touched vertices' stars (not_injective) look further, so they are never remembered.
 template <int D>
 Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r) {
+  return remembered(k, r, RejectionMemory::watch_of(k));
+}
+
+template <int D>
+Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r,
+                               const RejectionMemory::Watch& watch) {
   if (recall_check_.pending && recall_check_.key == k) {
     recall_check_.pending = false;
     if (r != recall_check_.reason)
@@ -223,7 +233,7 @@ Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r) {
   }
   if (remembering_ && open_.empty() && r != Reason::ok && r != Reason::link_condition &&
       r != Reason::not_injective)
-    memory_.remember(k, r);
+    memory_.remember(k, r, watch);
   return r;
 }
 
@@ -415,6 +425,8 @@ bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const
   template void Remesher<D>::in_pass(Pass, Reason);                                         \
   template bool Remesher<D>::recalled(const RejectionMemory::Key&, Reason&);                \
   template Reason Remesher<D>::remembered(const RejectionMemory::Key&, Reason);             \
+  template Reason Remesher<D>::remembered(const RejectionMemory::Key&, Reason,              \
+                                          const RejectionMemory::Watch&);                   \
   template void Remesher<D>::touch(const Footprint<D>&);                                    \
   template void Remesher<D>::flush_piece(Open&);                                            \
   template Reason Remesher<D>::attempt(Op, FunctionRef<Reason()>, bool);                    \

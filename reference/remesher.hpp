@@ -38,6 +38,7 @@ enum class Reason : std::uint8_t {
   ok,
   no_such_edge,           // the edge / element does not exist
   boundary_edge,          // a flip of an edge with only one element
+  boundary_face,          // a flip of a face with only one element
   boundary_vertex,        // a boundary vertex may not move or disappear here
   boundary_not_straight,  // contraction along a boundary that is not exactly straight
   link_condition,         // contraction would glue the mesh onto itself
@@ -59,6 +60,7 @@ enum class Op : std::uint8_t {
   flip23,
   flip32,
   edge_removal,
+  multi_face_removal,
   contraction,
   insertion,
   smoothing,
@@ -139,9 +141,12 @@ class RejectionMemory {
     std::array<VId, 3> v;  // the operation's key vertices, as the operation orders them
     bool operator==(const Key& o) const { return op == o.op && v == o.v; }
   };
+  // The vertices whose stars a verdict depends on (kNone: unused); usually the key's.
+  using Watch = std::array<VId, 4>;
+  static Watch watch_of(const Key& k) { return {k.v[0], k.v[1], k.v[2], kNone}; }
   // The reason k was rejected for, if it was and nothing it depends on changed since.
   Reason recall(const Key& k) const;
-  void remember(const Key& k, Reason r);
+  void remember(const Key& k, Reason r, const Watch& watch);
   // The star of v changed now.
   void touch(VId v);
   // A new step: forget every rejection (the deformation moved the world).
@@ -154,6 +159,7 @@ class RejectionMemory {
     Key key;
     std::uint64_t time = 0;  // 0: empty slot
     Reason reason = Reason::ok;
+    Watch watch{};
   };
   static std::size_t hash(const Key& k);
   void insert(const Entry& e);
@@ -223,6 +229,9 @@ class Remesher {
   // 2-3 flip of the face a-b-c shared by two tets: three tets around the new edge d-e.
   Reason can_flip23(VId a, VId b, VId c) const;
   Reason flip23(VId a, VId b, VId c);
+  // Face removal of the interior face a-b-c (op3_face_removal.cpp): the best of the 2-3
+  // flip and the multi-face removals that contain the face (Shewchuk's programme).
+  Reason remove_face(VId a, VId b, VId c);
   // Edge removal of the interior edge a-b with n tets around it (3 <= n <= max_ring):
   // the 2n-4 tets of the best triangulation of its ring (a 3-2 flip when n = 3).
   Reason remove_edge(VId a, VId b);
@@ -269,6 +278,7 @@ class Remesher {
   // mesh holds changes that may yet be rolled back. recalled() counts a skip.
   bool recalled(const RejectionMemory::Key& k, Reason& r);
   Reason remembered(const RejectionMemory::Key& k, Reason r);
+  Reason remembered(const RejectionMemory::Key& k, Reason r, const RejectionMemory::Watch& watch);
   // A kept top-level change: the stars of every vertex it touched changed now.
   void touch(const Footprint<D>& fp);
   void merge_touched(std::vector<EId>& A) const;
@@ -326,4 +336,6 @@ template <>
 Reason Remesher<3>::flip23(VId a, VId b, VId c);
 template <>
 Reason Remesher<3>::remove_edge(VId a, VId b);
+template <>
+Reason Remesher<3>::remove_face(VId a, VId b, VId c);
 }  // namespace revmesh

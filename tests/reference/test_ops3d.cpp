@@ -229,7 +229,7 @@ TEST(Flip23, RefusesAFaceWhoseApexEdgeMissesIt) {
 TEST(Flip23, RefusesBoundaryFacesAndExistingEdges) {
   auto m = fixtures::around_edge(3);  // tets (0,1,2,3) (0,1,3,4) (0,1,4,2)
   Remesher<3> r(m, Measure<3>(), config_full());
-  EXPECT_EQ(r.can_flip23(0, 2, 3), Reason::boundary_edge);
+  EXPECT_EQ(r.can_flip23(0, 2, 3), Reason::boundary_face);
   EXPECT_EQ(r.can_flip23(0, 1, 3), Reason::link_condition);  // apexes 2 and 4: an edge
   EXPECT_EQ(r.can_flip23(2, 3, 4), Reason::no_such_edge);
 }
@@ -343,4 +343,72 @@ TEST(Smoothing3D, MovesAnOffCentreVertexToTheChebyshevCentre) {
   // material position is the same point.
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(m.material(0)[k], 0.0, 1e-9);
   EXPECT_TRUE(check_mesh(m).ok());
+}
+
+// ---- face removal: 2-3 flip or multi-face removal --------------------------------
+
+namespace {
+// The ring of n points around the z axis, fanned from ring point 0 into n - 2 faces, each
+// face with a tet to p = (0,0,h) (vertex 0) and one to q = (0,0,-h) (vertex 1): every
+// face is sandwiched between p and q. (The inverse of n tets around the edge p-q.)
+Mesh<3> sandwich(int n, double h) {
+  std::vector<Point<3>> pts = {{0, 0, h}, {0, 0, -h}};
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * M_PI * k / n;
+    pts.push_back({std::cos(a), std::sin(a), 0});
+  }
+  std::vector<Simplex<3>> els;
+  for (int k = 1; k + 1 < n; ++k) {
+    els.push_back({2, 2 + k, 2 + k + 1, 0});
+    els.push_back({2, 2 + k + 1, 2 + k, 1});
+  }
+  return fixtures::make<3>(pts, els);
+}
+}  // namespace
+
+TEST(FaceRemoval, ChoosesAMultiFaceRemovalAndIsUndoneExactly) {
+  int multi = 0, flips = 0, refused = 0;
+  for (int n : {4, 5, 6})
+    for (double h : {0.1, 0.3, 0.6, 1.0, 2.0}) {
+      auto m = sandwich(n, h);
+      ASSERT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+      const auto snapshot = m;
+      const auto volume = total_measure(m, Space::world);
+      const Measure<3> q;
+      const double before = worst(m, q);
+      Remesher<3> r(m, q, config_full());
+      const Reason why = r.remove_face(2, 3, 4);
+      if (why != Reason::ok) {
+        ++refused;
+        EXPECT_EQ(m.first_difference(snapshot), "");
+        continue;
+      }
+      EXPECT_GT(worst(m, q), before);
+      EXPECT_TRUE(total_measure(m, Space::world) == volume);
+      EXPECT_TRUE(check_mesh(m).ok());
+      if (r.stats().of(Op::multi_face_removal).applied == 1) {
+        ++multi;
+        // All n - 2 faces removed: the n tets around the new edge p-q.
+        if (m.num_elements() == n) EXPECT_EQ(m.elements_around_edge(0, 1).size(), std::size_t(n));
+        EXPECT_GT(m.elements_around_edge(0, 1).size(), 3u);
+      } else {
+        ++flips;
+        EXPECT_EQ(r.stats().of(Op::flip23).applied, 1);
+        EXPECT_EQ(m.elements_around_edge(0, 1).size(), 3u);
+      }
+      m.undo_to(0);
+      EXPECT_EQ(m.first_difference(snapshot), "");
+    }
+  EXPECT_GT(multi, 0);
+  EXPECT_GT(refused, 0);
+}
+
+TEST(FaceRemoval, RefusesBoundaryFacesAndMissingFaces) {
+  auto m = sandwich(4, 1.0);
+  const auto snapshot = m;
+  Remesher<3> r(m, Measure<3>(), config_full());
+  EXPECT_EQ(r.remove_face(2, 3, 0), Reason::boundary_face);  // of (2,3,4,0) only
+  EXPECT_EQ(r.remove_face(2, 3, 1), Reason::boundary_face);  // of (2,4,3,1) only
+  EXPECT_EQ(r.remove_face(3, 5, 0), Reason::no_such_edge);   // not a face of the mesh
+  EXPECT_EQ(m.first_difference(snapshot), "");
 }
