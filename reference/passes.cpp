@@ -95,15 +95,33 @@ void Remesher<D>::contraction_pass(std::vector<EId>& A) {
   keep_alive_unique(m_, A);
 }
 
-// Algorithm 3: insert a vertex into every element of A that is still bad.
+// Algorithm 3: insert a vertex into every element of A that is still bad. In 3D the
+// bad elements seed one galaxy of stars (Algorithms 6 and 7), worst first.
 template <int D>
 void Remesher<D>::insertion_pass(std::vector<EId>& A) {
-  const std::vector<EId> current = A;
-  for (EId t : current) {
-    if (!m_.element_alive(t) || !is_bad_goodness(measure_.goodness(m_, t))) continue;
-    const Reason r = insert_vertex(t);
-    in_pass(Pass::insertion, r);
-    if (r == Reason::ok) merge_touched(A);
+  if constexpr (D == 3) {
+    std::vector<std::pair<double, EId>> bad;
+    for (EId t : A)
+      if (m_.element_alive(t)) {
+        const double g = measure_.goodness(m_, t);
+        if (is_bad_goodness(g)) bad.emplace_back(g, t);
+      }
+    std::sort(bad.begin(), bad.end());
+    std::vector<EId> seeds;
+    for (const auto& [g, t] : bad) seeds.push_back(t);
+    if (!seeds.empty()) {
+      const Reason r = insert_galaxy(seeds);
+      in_pass(Pass::insertion, r);
+      if (r == Reason::ok) merge_touched(A);
+    }
+  } else {
+    const std::vector<EId> current = A;
+    for (EId t : current) {
+      if (!m_.element_alive(t) || !is_bad_goodness(measure_.goodness(m_, t))) continue;
+      const Reason r = insert_vertex(t);
+      in_pass(Pass::insertion, r);
+      if (r == Reason::ok) merge_touched(A);
+    }
   }
   keep_alive_unique(m_, A);
 }

@@ -40,6 +40,8 @@ const char* reason_name(Reason r) {
       return "outside_star";
     case Reason::degenerate:
       return "degenerate";
+    case Reason::not_star_shaped:
+      return "not_star_shaped";
     case Reason::ring_too_large:
       return "ring_too_large";
     case Reason::no_improvement:

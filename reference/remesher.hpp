@@ -48,6 +48,7 @@ enum class Reason : std::uint8_t {
   not_injective,          // all elements positive, but a vertex star folds over itself
   outside_star,           // a smoothing target outside the vertex's star
   degenerate,             // the construction degenerates (e.g. empty cavity)
+  not_star_shaped,        // insertion: no star grown from the bad tet is star-shaped
   ring_too_large,         // edge removal of a ring larger than the configured maximum
   no_improvement,         // valid, but the worst world goodness did not strictly improve
   count
@@ -229,6 +230,18 @@ class Remesher {
   // 2-3 flip of the face a-b-c shared by two tets: three tets around the new edge d-e.
   Reason can_flip23(VId a, VId b, VId c) const;
   Reason flip23(VId a, VId b, VId c);
+  // Insertion into a galaxy of star-shaped cavities (op3_insert.cpp): the stars grown
+  // from the seeds (bad tets, in that order), disjoint, each filled from its Chebyshev
+  // centre, all as one operation (then each star alone if the galaxy is refused).
+  struct Star {
+    std::vector<EId> tets;
+    std::vector<Simplex<3>> simplices;  // the tets as they were when the star grew
+    std::vector<Facet<3>> rim;          // oriented so that (face, c) is positive
+    Point<3> centre, material;          // the Chebyshev centre, in both spaces
+  };
+  Star grow_star(EId t, const std::vector<EId>& taken) const;
+  Reason insert_stars(const std::vector<Star>& stars);
+  Reason insert_galaxy(const std::vector<EId>& seeds);
   // Face removal of the interior face a-b-c (op3_face_removal.cpp): the best of the 2-3
   // flip and the multi-face removals that contain the face (Shewchuk's programme).
   Reason remove_face(VId a, VId b, VId c);
@@ -307,6 +320,10 @@ class Remesher {
     bool split;     // its nested operations are pieces of their own
   };
   void flush_piece(Open& o);
+  // Inside an operation traced in pieces: what it changed so far becomes a piece.
+  void end_piece() {
+    if (!open_.empty() && open_.back().reported && open_.back().split) flush_piece(open_.back());
+  }
   std::vector<Open> open_;
   std::vector<std::string> pending_;
   std::vector<EId> last_touched_;
@@ -338,4 +355,10 @@ template <>
 Reason Remesher<3>::remove_edge(VId a, VId b);
 template <>
 Reason Remesher<3>::remove_face(VId a, VId b, VId c);
+template <>
+typename Remesher<3>::Star Remesher<3>::grow_star(EId t, const std::vector<EId>& taken) const;
+template <>
+Reason Remesher<3>::insert_stars(const std::vector<Star>& stars);
+template <>
+Reason Remesher<3>::insert_galaxy(const std::vector<EId>& seeds);
 }  // namespace revmesh

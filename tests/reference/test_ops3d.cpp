@@ -3,7 +3,10 @@
 // each rejection asserts that the mesh equals its snapshot bit-for-bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "fixtures.hpp"
 #include "invariants/checker.hpp"
@@ -329,6 +332,63 @@ TEST(Insertion3D, FillsAStarFromItsChebyshevCentre) {
   EXPECT_GT(kept, 0);
 }
 
+TEST(Insertion3D, AGalaxyOfTwoStarsIsOneOperationTracedInPieces) {
+  // A 7x3x3 grid with two interior vertices displaced, three or more cells apart: the
+  // worst tet next to each seeds a star. When both are filled in one operation, each cone
+  // is a trace piece of its own, the mesh is valid with its exact volume, and undo
+  // restores it.
+  int galaxies = 0, tried = 0;
+  const auto base = fixtures::grid3(7, 3, 3);
+  std::vector<VId> row;  // interior vertices with y = z = 1
+  for (VId w = 0; w < base.vertex_slots(); ++w)
+    if (!base.is_boundary_vertex(w) && base.world(w)[1] == 1 && base.world(w)[2] == 1)
+      row.push_back(w);
+  ASSERT_EQ(row.size(), 6u);
+  for (std::size_t i = 0; i < row.size(); ++i)
+    for (std::size_t j = i + 3; j < row.size(); ++j)
+      for (double a : {-0.6, -0.45, 0.45, 0.6})
+        for (int axis = 0; axis < 3; ++axis) {
+          auto m = base;
+          for (VId v : {row[i], row[j]}) {
+            Point<3> p = m.world(v);
+            p[axis] += a;
+            m.set_world(v, p);
+          }
+          m.clear_journal();
+          const auto snapshot = m;
+          const auto volume = total_measure(m, Space::material);
+          const Measure<3> q;
+          std::vector<EId> seeds;
+          for (VId v : {row[i], row[j]}) {
+            EId worst_tet = m.incident(v)[0];
+            for (EId e : m.incident(v))
+              if (q.goodness(m, e) < q.goodness(m, worst_tet)) worst_tet = e;
+            seeds.push_back(worst_tet);
+          }
+          std::vector<std::vector<std::string>> commits;  // pieces of each kept operation
+          Remesher<3>::Observer obs;
+          obs.describe = [](const char* op, std::size_t) { return std::string(op); };
+          obs.commit = [&](const std::vector<std::string>& p) { commits.push_back(p); };
+          Remesher<3> r(m, q, config_full(), obs);
+          ++tried;
+          if (r.insert_galaxy(seeds) != Reason::ok) {
+            EXPECT_EQ(m.first_difference(snapshot), "");
+            continue;
+          }
+          EXPECT_TRUE(check_mesh(m, CheckOptions{true, true, true, 5}).ok());
+          EXPECT_TRUE(total_measure(m, Space::material) == volume);
+          for (const auto& c : commits) {
+            EXPECT_EQ(c.front(), "insertion");  // a cone first, then smoothings and flips
+            if (std::count(c.begin(), c.end(), "insertion") == 2) ++galaxies;
+          }
+          m.undo_to(0);
+          EXPECT_EQ(m.first_difference(snapshot), "");
+        }
+  RecordProperty("galaxies_kept", galaxies);
+  RecordProperty("configurations", tried);
+  EXPECT_GT(galaxies, 0);
+}
+
 TEST(Smoothing3D, MovesAnOffCentreVertexToTheChebyshevCentre) {
   auto m = icosahedral_star({0.0, 0.3, 0.75});
   const Measure<3> q;
@@ -389,7 +449,9 @@ TEST(FaceRemoval, ChoosesAMultiFaceRemovalAndIsUndoneExactly) {
       if (r.stats().of(Op::multi_face_removal).applied == 1) {
         ++multi;
         // All n - 2 faces removed: the n tets around the new edge p-q.
-        if (m.num_elements() == n) EXPECT_EQ(m.elements_around_edge(0, 1).size(), std::size_t(n));
+        if (m.num_elements() == n) {
+          EXPECT_EQ(m.elements_around_edge(0, 1).size(), std::size_t(n));
+        }
         EXPECT_GT(m.elements_around_edge(0, 1).size(), 3u);
       } else {
         ++flips;
