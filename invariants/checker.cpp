@@ -806,7 +806,8 @@ std::vector<std::pair<Facet<D>, int>> region_boundary(const std::vector<Simplex<
   return out;
 }
 
-// True iff all points lie on one line (2D) or plane (3D), decided exactly.
+}  // namespace
+
 template <int D>
 bool exactly_flat(const std::vector<const double*>& pts) {
   if (pts.size() <= static_cast<std::size_t>(D)) return true;
@@ -841,8 +842,6 @@ bool exactly_flat(const std::vector<const double*>& pts) {
     return true;
   }
 }
-
-}  // namespace
 
 template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt) {
@@ -892,13 +891,29 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     add_orientation_violation(r, opt.max_examples, Space::world, ow, e, to_ids(s));
   }
   // I4: boundary vertices never move.
+  // A boundary vertex may move only within the flat boundary around it: its boundary
+  // facets, with its position before and after, on one exact line (2D) or plane (3D), in
+  // both spaces. (Then the boundary as a point set is the same: the facets are positive,
+  // so they tile the same flat piece.)
   for (VId v : fp.moved)
     if (m.is_boundary_vertex(v)) {
-      Violation viol{Invariant::I4_domain,
-                     "boundary_vertex_moved",
-                     {},
-                     {v},
-                     "boundary vertex " + std::to_string(v) + " was moved"};
+      bool flat = true;
+      for (Space sp : {Space::world, Space::material}) {
+        std::vector<const double*> pts = {fp.position_before(m, sp, v).data(),
+                                          m.position(sp, v).data()};
+        for (EId e : m.incident(v))
+          for (int i = 0; i <= D; ++i)
+            if (m.neighbor(e, i) == kNone && i != m.local_index(e, v))
+              for (VId w : m.facet(e, i)) pts.push_back(fp.position_before(m, sp, w).data());
+        flat = flat && exactly_flat<D>(pts);
+      }
+      if (flat) continue;
+      Violation viol{
+          Invariant::I4_domain,
+          "boundary_vertex_moved",
+          {},
+          {v},
+          "boundary vertex " + std::to_string(v) + " was moved off the flat boundary around it"};
       r.add(std::move(viol), opt.max_examples);
     }
   // I4: the region's boundary is kept, except mesh-boundary facets re-tessellated flat.
@@ -1034,6 +1049,7 @@ pred::ExactMeasure total_measure(const Mesh<D>& m, Space s) {
   template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&,           \
                                           const CheckOptions&);                          \
   template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                   \
+  template bool exactly_flat<D>(const std::vector<const double*>&);                      \
   template bool star_winding<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, int&);
 REVMESH_INSTANTIATE(2)
 REVMESH_INSTANTIATE(3)

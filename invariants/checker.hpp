@@ -93,6 +93,10 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
 template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt = {});
 
+// True iff all the points lie on one line (D = 2) or one plane (D = 3), decided exactly.
+template <int D>
+bool exactly_flat(const std::vector<const double*>& pts);
+
 // Winding number of the link of v around v in space sp, computed exactly: false if a
 // star element is not positive there (that is reported as I1 / I2 on its own). 1 for a locally
 // injective interior vertex.

@@ -136,8 +136,8 @@ void Remesher<D>::smoothing_pass(std::vector<EId>& A) {
   std::sort(verts.begin(), verts.end());
   verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
   for (VId v : verts) {
-    if (!m_.vertex_alive(v) || m_.is_boundary_vertex(v)) continue;
-    const Reason r = smooth_vertex(v);
+    if (!m_.vertex_alive(v)) continue;
+    const Reason r = m_.is_boundary_vertex(v) ? smooth_boundary_vertex(v) : smooth_vertex(v);
     in_pass(Pass::smoothing, r);
     if (r == Reason::ok) A.insert(A.end(), m_.incident(v).begin(), m_.incident(v).end());
   }

@@ -44,6 +44,8 @@ const char* reason_name(Reason r) {
       return "not_star_shaped";
     case Reason::ring_too_large:
       return "ring_too_large";
+    case Reason::boundary_not_flat:
+      return "boundary_not_flat";
     case Reason::no_improvement:
       return "no_improvement";
     case Reason::count:
@@ -70,10 +72,21 @@ const char* op_name(Op op) {
       return "insertion";
     case Op::smoothing:
       return "smoothing";
+    case Op::boundary_smoothing:
+      return "boundary_smoothing";
     case Op::count:
       break;
   }
   return "?";
+}
+
+const char* op_trace_name(Op op) {
+  switch (op) {
+    case Op::boundary_smoothing:
+      return op_name(Op::smoothing);
+    default:
+      return op_name(op);
+  }
 }
 
 const char* pass_name(Pass p) {
@@ -254,7 +267,7 @@ void Remesher<D>::touch(const Footprint<D>& fp) {
 template <int D>
 void Remesher<D>::flush_piece(Open& o) {
   if (observer_.describe && m_.mark() > o.unflushed)
-    pending_.push_back(observer_.describe(op_name(o.op), o.unflushed));
+    pending_.push_back(observer_.describe(op_trace_name(o.op), o.unflushed));
   o.unflushed = m_.mark();
 }
 

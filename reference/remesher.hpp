@@ -50,6 +50,7 @@ enum class Reason : std::uint8_t {
   degenerate,             // the construction degenerates (e.g. empty cavity)
   not_star_shaped,        // insertion: no star grown from the bad tet is star-shaped
   ring_too_large,         // edge removal of a ring larger than the configured maximum
+  boundary_not_flat,      // a boundary vertex whose boundary is not exactly flat around it
   no_improvement,         // valid, but the worst world goodness did not strictly improve
   count
 };
@@ -65,9 +66,13 @@ enum class Op : std::uint8_t {
   contraction,
   insertion,
   smoothing,
+  boundary_smoothing,  // traced as smoothing
   count
 };
+// The name reports and summary.json use (boundary variants named as such).
 const char* op_name(Op op);
+// The name in traces: the boundary variants are their operation's (`smoothing`, ...).
+const char* op_trace_name(Op op);
 
 enum class Pass : std::uint8_t { topological, contraction, insertion, smoothing, count };
 const char* pass_name(Pass p);
@@ -225,6 +230,8 @@ class Remesher {
   Reason insert_vertex(EId t);
   Reason can_smooth_vertex(VId v) const;
   Reason smooth_vertex(VId v);
+  // A boundary vertex within its flat boundary (op_boundary_smooth.cpp).
+  Reason smooth_boundary_vertex(VId v);
 
   // ---- 3D operations (op3_*.cpp) ------------------------------------------------------
   // 2-3 flip of the face a-b-c shared by two tets: three tets around the new edge d-e.
@@ -256,6 +263,11 @@ class Remesher {
   const RemeshStats& stats() const { return stats_; }
   const Measure<D>& measure() const { return measure_; }
   const RemeshConfig& config() const { return cfg_; }
+  // Where the deformation puts vertex v if its material position were `material` (at the
+  // current time): boundary smoothing moves a vertex in material space and its world
+  // position follows. Without it, world follows through the star's piecewise-affine map.
+  using DrivenWorld = std::function<Point<D>(VId v, const Point<D>& material)>;
+  void set_driven_world(DrivenWorld f) { driven_world_ = std::move(f); }
   // Elements created or changed by the last committed operation.
   const std::vector<EId>& last_touched() const { return last_touched_; }
 
@@ -273,6 +285,7 @@ class Remesher {
     double worst = -std::numeric_limits<double>::infinity();
   };
   SmoothingPlan plan_smoothing(VId v, std::vector<Simplex<D>> star) const;
+  SmoothingPlan plan_boundary_smoothing(VId v) const;
   // The elements of v's star, as simplices.
   std::vector<Simplex<D>> star_simplices(VId v) const;
 
@@ -303,6 +316,7 @@ class Remesher {
   Measure<D> measure_;
   RemeshConfig cfg_;
   Observer observer_;
+  DrivenWorld driven_world_;
   RemeshStats stats_;
   RejectionMemory memory_;
   bool remembering_ = false;

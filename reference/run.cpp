@@ -60,7 +60,13 @@ class Driver {
         m_(to_mesh<D>(input_)),
         measure_(measure_config()),
         remesher_(m_, measure_, remesh_config(), tracer()),
-        phi_(o.deform, amount(), m_) {}
+        phi_(o.deform, amount(), m_) {
+    // The deformation drives the boundary (and, with --move all, every vertex): a vertex
+    // that remeshing moves in material space is where the deformation puts it.
+    remesher_.set_driven_world([this](VId v, const Point<D>& material) {
+      return phi_.of_vertex(v, material, static_cast<double>(step_) / o_.steps);
+    });
+  }
 
   RunOutcome run();
 
@@ -121,10 +127,12 @@ class Driver {
   std::int64_t steps_done_ = 0;
   std::string error_;
   std::vector<std::uint8_t> boundary_;  // boundary vertex flags, for --move boundary
+  int step_ = 0;                        // the step being deformed and remeshed
 };
 
 template <int D>
 void Driver<D>::deform_step(int k) {
+  step_ = k;
   const double t = static_cast<double>(k) / o_.steps;
   const std::size_t begin = m_.mark();
   const bool boundary_only = o_.move == "boundary";

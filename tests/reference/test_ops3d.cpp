@@ -474,3 +474,63 @@ TEST(FaceRemoval, RefusesBoundaryFacesAndMissingFaces) {
   EXPECT_EQ(r.remove_face(3, 5, 0), Reason::no_such_edge);   // not a face of the mesh
   EXPECT_EQ(m.first_difference(snapshot), "");
 }
+
+// ---- boundary smoothing ------------------------------------------------------------
+
+TEST(BoundarySmoothing3D, SlidesAVertexWithinItsFaceAndNeverACorner) {
+  // A vertex in the middle of the face z = 0 of a 4x4x2 grid, shifted within the face (in
+  // both spaces): smoothing moves it back towards its face neighbours, z stays exactly 0.
+  auto m = fixtures::grid3(4, 4, 2);
+  VId v = kNone, corner = kNone;
+  for (VId w = 0; w < m.vertex_slots(); ++w) {
+    const auto& p = m.world(w);
+    if (p[0] == 2 && p[1] == 2 && p[2] == 0) v = w;
+    if (p[0] == 0 && p[1] == 0 && p[2] == 0) corner = w;
+  }
+  ASSERT_NE(v, kNone);
+  Point<3> p = m.world(v);
+  p[0] += 0.45;
+  p[1] -= 0.3;
+  m.set_world(v, p);
+  m.set_material(v, p);
+  m.clear_journal();
+  ASSERT_TRUE(check_mesh(m).ok());
+  const auto snapshot = m;
+  const auto volume = total_measure(m, Space::material);
+  const Measure<3> q;
+  double before = std::numeric_limits<double>::infinity();
+  for (EId e : m.incident(v)) before = std::min(before, q.goodness(m, e));
+  Remesher<3> r(m, q, config_full());
+  ASSERT_EQ(r.smooth_boundary_vertex(v), Reason::ok);
+  EXPECT_EQ(r.stats().of(Op::boundary_smoothing).applied, 1);
+  EXPECT_EQ(m.world(v)[2], 0.0);
+  EXPECT_EQ(m.material(v)[2], 0.0);
+  EXPECT_LT(std::abs(m.world(v)[0] - 2), 0.45);
+  double after = std::numeric_limits<double>::infinity();
+  for (EId e : m.incident(v)) after = std::min(after, q.goodness(m, e));
+  EXPECT_GT(after, before);
+  EXPECT_TRUE(check_mesh(m).ok());
+  EXPECT_TRUE(total_measure(m, Space::material) == volume);
+  EXPECT_EQ(r.smooth_boundary_vertex(corner), Reason::boundary_not_flat);
+  m.undo_to(0);
+  EXPECT_EQ(m.first_difference(snapshot), "");
+}
+
+TEST(BoundarySmoothing3D, TheCheckerAllowsAMoveWithinTheFaceOnly) {
+  auto m = fixtures::grid3(4, 4, 2);
+  VId v = kNone;
+  for (VId w = 0; w < m.vertex_slots(); ++w)
+    if (m.world(w) == Point<3>{2, 2, 0}) v = w;
+  ASSERT_NE(v, kNone);
+  for (double dz : {0.0, 1e-9}) {
+    Mesh<3> c = m;
+    c.clear_journal();
+    Point<3> p = c.world(v);
+    p[0] += 0.2;
+    p[2] += dz;  // off the face: the boundary would change
+    c.set_world(v, p);
+    c.set_material(v, p);
+    const CheckReport rep = check_operation(c, footprint_since(c, 0));
+    EXPECT_EQ(rep.has("boundary_vertex_moved"), dz != 0.0) << rep.summary();
+  }
+}
