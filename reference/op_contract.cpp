@@ -141,13 +141,15 @@ Reason Remesher<D>::contract_edge(VId keep, VId gone) {
   const RejectionMemory::Key key{Op::contraction, {keep, gone, kNone}};
   Reason why;
   if (recalled(key, why)) return why;
+  const Op op = m_.vertex_alive(gone) && m_.is_boundary_vertex(gone) ? Op::boundary_contraction
+                                                                     : Op::contraction;
   why = can_contract_edge(keep, gone);
   if (why == Reason::ok) why = contraction_outlook(keep, gone);
   if (why != Reason::ok) {
-    note(Op::contraction, why);
+    note(op, why);
     return remembered(key, why);
   }
-  return remembered(key, attempt(Op::contraction, [&] {
+  return remembered(key, attempt(op, [&] {
                       const std::vector<EId> star = m_.incident(gone);  // copy: changes below
                       std::vector<Simplex<D>> reattached;
                       for (EId e : star) {

@@ -74,6 +74,8 @@ const char* op_name(Op op) {
       return "smoothing";
     case Op::boundary_smoothing:
       return "boundary_smoothing";
+    case Op::boundary_contraction:
+      return "boundary_contraction";
     case Op::count:
       break;
   }
@@ -84,6 +86,8 @@ const char* op_trace_name(Op op) {
   switch (op) {
     case Op::boundary_smoothing:
       return op_name(Op::smoothing);
+    case Op::boundary_contraction:
+      return op_name(Op::contraction);
     default:
       return op_name(op);
   }

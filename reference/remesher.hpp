@@ -66,7 +66,8 @@ enum class Op : std::uint8_t {
   contraction,
   insertion,
   smoothing,
-  boundary_smoothing,  // traced as smoothing
+  boundary_smoothing,   // traced as smoothing
+  boundary_contraction,  // traced as contraction
   count
 };
 // The name reports and summary.json use (boundary variants named as such).

@@ -534,3 +534,55 @@ TEST(BoundarySmoothing3D, TheCheckerAllowsAMoveWithinTheFaceOnly) {
     EXPECT_EQ(rep.has("boundary_vertex_moved"), dz != 0.0) << rep.summary();
   }
 }
+
+// ---- boundary contraction ----------------------------------------------------------
+
+TEST(BoundaryContraction3D, AFaceVertexGoesIntoItsNeighbourWithinTheFace) {
+  // The vertex (2, 2, 0) on the face z = 0 of a 4x4x2 grid, moved (both spaces) nearly
+  // onto its face neighbour (3, 2, 0): its tets are needles, and contracting it into that
+  // neighbour, along the boundary edge between them, is kept; the face stays the face.
+  auto m = fixtures::grid3(4, 4, 2);
+  VId gone = kNone, keep = kNone, top = kNone;
+  for (VId w = 0; w < m.vertex_slots(); ++w) {
+    if (m.world(w) == Point<3>{2, 2, 0}) gone = w;
+    if (m.world(w) == Point<3>{3, 2, 0}) keep = w;
+    if (m.world(w) == Point<3>{2, 2, 1}) top = w;
+  }
+  ASSERT_NE(gone, kNone);
+  ASSERT_NE(keep, kNone);
+  Point<3> p = m.world(gone);
+  p[0] += 0.9;
+  m.set_world(gone, p);
+  m.set_material(gone, p);
+  m.clear_journal();
+  ASSERT_TRUE(check_mesh(m).ok());
+  const auto snapshot = m;
+  const auto volume = total_measure(m, Space::material);
+  const Measure<3> q;
+  Remesher<3> r(m, q, config_full());
+  // Not into a vertex off the face (top is above it: the edge is not on the boundary).
+  EXPECT_EQ(r.can_contract_edge(top, gone), Reason::boundary_vertex);
+  ASSERT_EQ(r.can_contract_edge(keep, gone), Reason::ok);
+  ASSERT_EQ(r.contract_edge(keep, gone), Reason::ok);
+  EXPECT_EQ(r.stats().of(Op::boundary_contraction).applied, 1);
+  EXPECT_FALSE(m.vertex_alive(gone));
+  EXPECT_TRUE(check_mesh(m).ok());
+  EXPECT_TRUE(total_measure(m, Space::material) == volume);
+  m.undo_to(0);
+  EXPECT_EQ(m.first_difference(snapshot), "");
+}
+
+TEST(BoundaryContraction3D, RefusesACornerAndABentBoundary) {
+  auto m = fixtures::grid3(2, 2, 2);
+  VId corner = kNone, along = kNone;
+  for (VId w = 0; w < m.vertex_slots(); ++w) {
+    if (m.world(w) == Point<3>{0, 0, 0}) corner = w;
+    if (m.world(w) == Point<3>{1, 0, 0}) along = w;
+  }
+  ASSERT_NE(corner, kNone);
+  ASSERT_NE(along, kNone);
+  Remesher<3> r(m, Measure<3>(), config_full());
+  // The corner's boundary is three faces: not flat. The edge vertex (1,0,0) has two faces.
+  EXPECT_EQ(r.can_contract_edge(along, corner), Reason::boundary_not_flat);
+  EXPECT_EQ(r.can_contract_edge(corner, along), Reason::boundary_not_flat);
+}
