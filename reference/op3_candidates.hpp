@@ -13,6 +13,21 @@
 
 namespace revmesh::op3 {
 
+// True iff the tuple t lists the vertices of s as an even permutation.
+inline bool same_parity(const Simplex<3>& s, const std::array<VId, 4>& t) {
+  int pos[4];
+  for (int i = 0; i < 4; ++i) {
+    pos[i] = -1;
+    for (int j = 0; j < 4; ++j)
+      if (s[j] == t[i]) pos[i] = j;
+    if (pos[i] < 0) return false;
+  }
+  int inversions = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) inversions += pos[i] > pos[j];
+  return inversions % 2 == 0;
+}
+
 // The orientation of a candidate tet t (which need not exist) in one space.
 inline int orientation(const Mesh<3>& m, Space sp, const std::array<VId, 4>& t) {
   return pred::orient3d(m.position(sp, t[0]).data(), m.position(sp, t[1]).data(),

@@ -41,21 +41,6 @@ using namespace op3;
 
 namespace {
 
-// True iff the tuple t lists the vertices of s as an even permutation.
-bool same_parity(const Simplex<3>& s, const std::array<VId, 4>& t) {
-  int pos[4];
-  for (int i = 0; i < 4; ++i) {
-    pos[i] = -1;
-    for (int j = 0; j < 4; ++j)
-      if (s[j] == t[i]) pos[i] = j;
-    if (pos[i] < 0) return false;
-  }
-  int inversions = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) inversions += pos[i] > pos[j];
-  return inversions % 2 == 0;
-}
-
 // The tets around edge a-b and their ring r_0..r_{n-1}, cyclic, with every
 // (a, b, r_i, r_{i+1}) an even permutation of tets[i]. Empty if the ring does not close
 // (a boundary edge) or is not a single cycle.
@@ -282,7 +267,21 @@ Reason Remesher<3>::remove_edge(VId a, VId b) {
       const VId pq[2] = {r[p], r[q]};
       if (diagonal && m_.any_element_containing(pq, 2)) return refuse(Reason::link_condition);
     }
-  return remembered(key, attempt(op, [&] {
+  // Four tets around a-b whose ring diagonal r_p-r_q is coplanar with a and b (in both
+  // spaces): the edge turns within that plane, a 4-4 flip (Wicke et al. 2010).
+  Op chosen = op;
+  if (n == 4) {
+    const auto& t = tris.front();
+    const int p = t[0] + 2 == t[2] ? t[0] : t[1];  // the diagonal: ring positions two apart
+    const int q = (p + 2) % 4;
+    bool coplanar = true;
+    for (Space sp : {Space::world, Space::material})
+      coplanar = coplanar &&
+                 pred::orient3d(m_.position(sp, a).data(), m_.position(sp, b).data(),
+                                m_.position(sp, r[p]).data(), m_.position(sp, r[q]).data()) == 0;
+    if (coplanar) chosen = Op::flip44;
+  }
+  return remembered(key, attempt(chosen, [&] {
                       for (EId e : er.tets) m_.remove_element(e);
                       for (const auto& [i, k, j] : tris) {
                         m_.add_element({r[i], r[k], r[j], b});

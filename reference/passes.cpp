@@ -62,7 +62,9 @@ bool Remesher<D>::topological_pass(std::vector<EId>& A) {
       bool removed = false;
       for (int i = 0; i < 4 && !removed; ++i)
         for (int j = i + 1; j < 4 && !removed; ++j) {
-          const Reason r = remove_edge(s[i], s[j]);
+          Reason r = remove_edge(s[i], s[j]);
+          // A boundary edge: its 2-2 flip, where its two boundary faces are coplanar.
+          if (r == Reason::boundary_edge) r = flip22(s[i], s[j]);
           in_pass(Pass::topological, r);
           removed = r == Reason::ok;
         }

@@ -66,6 +66,10 @@ const char* op_name(Op op) {
       return "edge_removal";
     case Op::multi_face_removal:
       return "multi_face_removal";
+    case Op::flip22:
+      return "flip22";
+    case Op::flip44:
+      return "flip44";
     case Op::contraction:
       return "contraction";
     case Op::insertion:

@@ -63,10 +63,12 @@ enum class Op : std::uint8_t {
   flip32,
   edge_removal,
   multi_face_removal,
+  flip22,
+  flip44,
   contraction,
   insertion,
   smoothing,
-  boundary_smoothing,   // traced as smoothing
+  boundary_smoothing,    // traced as smoothing
   boundary_contraction,  // traced as contraction
   count
 };
@@ -250,6 +252,9 @@ class Remesher {
   Star grow_star(EId t, const std::vector<EId>& taken) const;
   Reason insert_stars(const std::vector<Star>& stars);
   Reason insert_galaxy(const std::vector<EId>& seeds);
+  // The 2-2 flip of the boundary edge a-c in two tets, its boundary faces coplanar
+  // (op3_flip22.cpp).
+  Reason flip22(VId a, VId c);
   // Face removal of the interior face a-b-c (op3_face_removal.cpp): the best of the 2-3
   // flip and the multi-face removals that contain the face (Shewchuk's programme).
   Reason remove_face(VId a, VId b, VId c);
@@ -370,6 +375,8 @@ template <>
 Reason Remesher<3>::remove_edge(VId a, VId b);
 template <>
 Reason Remesher<3>::remove_face(VId a, VId b, VId c);
+template <>
+Reason Remesher<3>::flip22(VId a, VId c);
 template <>
 typename Remesher<3>::Star Remesher<3>::grow_star(EId t, const std::vector<EId>& taken) const;
 template <>

@@ -116,7 +116,11 @@ int removals_kept(int n, RemeshConfig cfg, Mesh<3> (*make)(int, double)) {
       EXPECT_GT(worst(m, q), before) << n << " " << h;
       EXPECT_TRUE(check_mesh(m).ok()) << n << " " << h << check_mesh(m).summary();
       EXPECT_TRUE(total_measure(m, Space::world) == volume) << n << " " << h;
-      EXPECT_EQ(r.stats().of(n == 3 ? Op::flip32 : Op::edge_removal).applied, 1);
+      // (Four tets whose ring diagonal is coplanar with the edge: a 4-4 flip.)
+      const auto& st = r.stats();
+      EXPECT_EQ(n == 3 ? st.of(Op::flip32).applied
+                       : st.of(Op::edge_removal).applied + st.of(Op::flip44).applied,
+                1);
     } else {
       EXPECT_EQ(why, Reason::no_improvement) << n << " " << h;
       EXPECT_EQ(m.first_difference(snapshot), "");
@@ -585,4 +589,52 @@ TEST(BoundaryContraction3D, RefusesACornerAndABentBoundary) {
   // The corner's boundary is three faces: not flat. The edge vertex (1,0,0) has two faces.
   EXPECT_EQ(r.can_contract_edge(along, corner), Reason::boundary_not_flat);
   EXPECT_EQ(r.can_contract_edge(corner, along), Reason::boundary_not_flat);
+}
+
+// ---- 2-2 and 4-4 flips ---------------------------------------------------------------
+
+TEST(Flip22, TurnsTheDiagonalOfAFlatBoundaryQuadrilateral) {
+  // A thin rhombus a-b-c-d in the plane z = 0 (the boundary), cut along its long diagonal
+  // a-c, under the apex p: the 2-2 flip cuts it along b-d instead.
+  const VId a = 0, c = 1, b = 2, d = 3, p = 4;
+  auto m = fixtures::make<3>({{0, 0, 0}, {2, 0, 0}, {1, -0.3, 0}, {1, 0.3, 0}, {1, 0, 1}},
+                             {{a, c, p, b}, {a, c, d, p}});
+  ASSERT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+  const auto snapshot = m;
+  const auto volume = total_measure(m, Space::world);
+  const Measure<3> q;
+  const double before = worst(m, q);
+  Remesher<3> r(m, q, config_full());
+  ASSERT_EQ(r.flip22(a, c), Reason::ok);
+  EXPECT_EQ(r.stats().of(Op::flip22).applied, 1);
+  EXPECT_EQ(m.num_elements(), 2);
+  EXPECT_EQ(m.elements_around_edge(b, d).size(), 2u);
+  EXPECT_TRUE(m.elements_around_edge(a, c).empty());
+  EXPECT_GT(worst(m, q), before);
+  EXPECT_TRUE(check_mesh(m).ok());
+  EXPECT_TRUE(total_measure(m, Space::world) == volume);
+  m.undo_to(0);
+  EXPECT_EQ(m.first_difference(snapshot), "");
+  // The same quadrilateral bent out of its plane: the boundary would change.
+  auto bent = fixtures::make<3>({{0, 0, 0}, {2, 0, 0}, {1, -0.3, 0}, {1, 0.3, 0.01}, {1, 0, 1}},
+                                {{a, c, p, b}, {a, c, d, p}});
+  ASSERT_TRUE(check_mesh(bent).ok());
+  Remesher<3> rb(bent, q, config_full());
+  EXPECT_EQ(rb.flip22(a, c), Reason::boundary_not_flat);
+  EXPECT_EQ(rb.flip22(a, b), Reason::boundary_edge);  // in one tet only: no 2-2 flip
+}
+
+TEST(Flip44, AnEdgeRemovalOfFourTetsWithinOnePlaneIsA44Flip) {
+  // Four tets around a long edge 0-1 on the z axis, ring (1,0,0), (0,1,0), (-1,0,0),
+  // (0,-1,0) exactly: each ring diagonal is coplanar with the edge.
+  auto m = fixtures::make<3>({{0, 0, -2}, {0, 0, 2}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}},
+                             {{0, 1, 2, 3}, {0, 1, 3, 4}, {0, 1, 4, 5}, {0, 1, 5, 2}});
+  ASSERT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+  const auto volume = total_measure(m, Space::world);
+  Remesher<3> r(m, Measure<3>(), config_full());
+  ASSERT_EQ(r.remove_edge(0, 1), Reason::ok);
+  EXPECT_EQ(r.stats().of(Op::flip44).applied, 1);
+  EXPECT_EQ(m.num_elements(), 4);
+  EXPECT_TRUE(check_mesh(m).ok());
+  EXPECT_TRUE(total_measure(m, Space::world) == volume);
 }
