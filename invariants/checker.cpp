@@ -843,6 +843,52 @@ bool exactly_flat(const std::vector<const double*>& pts) {
   }
 }
 
+// True iff the facets (D consecutive points each) lie on one exact line (2D), or on at most
+// two exact planes (3D), each facet on one of them.
+template <int D>
+bool on_flat_pieces(const std::vector<const double*>& pts) {
+  if constexpr (D == 2) {
+    return exactly_flat<2>(pts);
+  } else {
+    auto collinear = [](const double* a, const double* b, const double* c) {
+      for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        const double x[3][2] = {{a[i], a[j]}, {b[i], b[j]}, {c[i], c[j]}};
+        if (pred::orient2d(x[0], x[1], x[2]) != 0) return false;
+      }
+      return true;
+    };
+    const double* plane[2][3] = {{nullptr, nullptr, nullptr}, {nullptr, nullptr, nullptr}};
+    int planes = 0;
+    auto on = [](const double* const* pl, const double* q) {
+      return pred::orient3d(pl[0], pl[1], pl[2], q) == 0;
+    };
+    // Planes from the facets that span one (a facet never is degenerate in a valid mesh;
+    // a collinear one must lie on a plane found from the others).
+    for (std::size_t f = 0; f + 2 < pts.size(); f += 3) {
+      const double* const* q = pts.data() + f;
+      if (collinear(q[0], q[1], q[2])) continue;
+      bool found = false;
+      for (int k = 0; k < planes && !found; ++k)
+        found = on(plane[k], q[0]) && on(plane[k], q[1]) && on(plane[k], q[2]);
+      if (found) continue;
+      if (planes == 2) return false;
+      plane[planes][0] = q[0];
+      plane[planes][1] = q[1];
+      plane[planes][2] = q[2];
+      ++planes;
+    }
+    for (std::size_t f = 0; f + 2 < pts.size(); f += 3) {
+      const double* const* q = pts.data() + f;
+      bool found = false;
+      for (int k = 0; k < planes && !found; ++k)
+        found = on(plane[k], q[0]) && on(plane[k], q[1]) && on(plane[k], q[2]);
+      if (!found && planes > 0) return false;
+    }
+    return true;
+  }
+}
+
 template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt) {
   CheckReport r;
@@ -895,17 +941,20 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // facets, with its position before and after, on one exact line (2D) or plane (3D), in
   // both spaces. (Then the boundary as a point set is the same: the facets are positive,
   // so they tile the same flat piece.)
+  // (In 3D: or along the line where two such planes meet, a feature edge.)
   for (VId v : fp.moved)
     if (m.is_boundary_vertex(v)) {
       bool flat = true;
       for (Space sp : {Space::world, Space::material}) {
-        std::vector<const double*> pts = {fp.position_before(m, sp, v).data(),
-                                          m.position(sp, v).data()};
+        std::vector<const double*> pts;  // v's boundary facets, before and after
         for (EId e : m.incident(v))
           for (int i = 0; i <= D; ++i)
             if (m.neighbor(e, i) == kNone && i != m.local_index(e, v))
-              for (VId w : m.facet(e, i)) pts.push_back(fp.position_before(m, sp, w).data());
-        flat = flat && exactly_flat<D>(pts);
+              for (bool after : {false, true})
+                for (VId w : m.facet(e, i))
+                  pts.push_back(after ? m.position(sp, w).data()
+                                      : fp.position_before(m, sp, w).data());
+        flat = flat && on_flat_pieces<D>(pts);
       }
       if (flat) continue;
       Violation viol{
@@ -981,12 +1030,16 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   };
   for (const auto& [key, parity] : only_before) leftover_problem(key, true);
   for (const auto& [key, parity] : only_after) leftover_problem(key, false);
-  if (!exactly_flat<D>(flat_world) || !exactly_flat<D>(flat_material)) {
+  // The changed boundary facets, before and after, on one exact line (2D) or on at most
+  // two exact planes (3D): then the old and the new ones cover the same point set (their
+  // difference is a closed surface on those planes, and two planes bound no volume).
+  if (!on_flat_pieces<D>(flat_world) || !on_flat_pieces<D>(flat_material)) {
     Violation v{Invariant::I4_domain,
                 "boundary_changed",
                 {},
                 {},
-                "boundary facets were re-tessellated but not within one exact line / plane"};
+                "boundary facets were re-tessellated but not within one exact line (2D) or "
+                "two exact planes (3D)"};
     r.add(std::move(v), opt.max_examples);
   }
   // The local check, less its orientation verdicts: those were judged above (for world
@@ -1050,6 +1103,7 @@ pred::ExactMeasure total_measure(const Mesh<D>& m, Space s) {
                                           const CheckOptions&);                          \
   template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                   \
   template bool exactly_flat<D>(const std::vector<const double*>&);                      \
+  template bool on_flat_pieces<D>(const std::vector<const double*>&);                    \
   template bool star_winding<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, int&);
 REVMESH_INSTANTIATE(2)
 REVMESH_INSTANTIATE(3)

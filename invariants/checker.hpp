@@ -97,6 +97,12 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
 template <int D>
 bool exactly_flat(const std::vector<const double*>& pts);
 
+// True iff the facets given as consecutive groups of D points lie on one exact line (2D),
+// or on at most two exact planes (3D), each facet on one of them: where the boundary may be
+// re-tessellated without changing it as a point set (two planes bound no volume).
+template <int D>
+bool on_flat_pieces(const std::vector<const double*>& pts);
+
 // Winding number of the link of v around v in space sp, computed exactly: false if a
 // star element is not positive there (that is reported as I1 / I2 on its own). 1 for a locally
 // injective interior vertex.

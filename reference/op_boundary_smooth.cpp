@@ -14,8 +14,9 @@
 // perpendicular to a coordinate axis (all its points share one coordinate exactly, as on
 // the faces of a box), that coordinate of the candidate is set to the shared value; then
 // every candidate is judged exactly (its points flat in both spaces), and one that is not
-// is refused (boundary_not_flat). Corners and feature edges (where the boundary bends)
-// never move: their boundary is not flat.
+// is refused (boundary_not_flat). On a feature edge (3D: the boundary around v is two
+// planes, v on the line where they meet, with two crease edges along it) v moves along
+// that line, towards its two neighbours on it. Corners (three or more creases) never move.
 // Precondition: v on the boundary, its boundary facets flat in both spaces.
 // Postcondition: the same connectivity; every element of v's star positive in both spaces,
 //   the worst one strictly better (attempt()); v on the same flat piece of boundary.
@@ -47,12 +48,59 @@ std::vector<VId> boundary_patch(const Mesh<D>& m, VId v) {
   return out;
 }
 
+// v's boundary facets, as consecutive groups of D vertices.
 template <int D>
-bool flat_with(const Mesh<D>& m, const std::vector<VId>& patch, Space sp, const Point<D>* at,
+std::vector<VId> boundary_facets(const Mesh<D>& m, VId v) {
+  std::vector<VId> out;
+  for (EId e : m.incident(v)) {
+    const int lv = m.local_index(e, v);
+    for (int i = 0; i <= D; ++i)
+      if (i != lv && m.neighbor(e, i) == kNone)
+        for (VId w : m.facet(e, i)) out.push_back(w);
+  }
+  return out;
+}
+
+// Whether v's boundary facets, with v at `at` (if given), lie on the flat pieces the
+// checker accepts: one exact line (2D), at most two exact planes (3D).
+template <int D>
+bool flat_with(const Mesh<D>& m, const std::vector<VId>& facets, Space sp, const Point<D>* at,
                VId v) {
   std::vector<const double*> pts;
-  for (VId w : patch) pts.push_back(w == v && at ? at->data() : m.position(sp, w).data());
-  return exactly_flat<D>(pts);
+  for (VId w : facets) pts.push_back(w == v && at ? at->data() : m.position(sp, w).data());
+  return on_flat_pieces<D>(pts);
+}
+
+// The boundary neighbours u of v whose edge v-u is a crease (3D): its two boundary facets
+// are not coplanar, in either space.
+std::vector<VId> crease_neighbours(const Mesh<3>& m, VId v) {
+  std::vector<std::pair<VId, std::array<VId, 3>>> by_edge;  // (u, facet)
+  for (EId e : m.incident(v)) {
+    const int lv = m.local_index(e, v);
+    for (int i = 0; i < 4; ++i)
+      if (i != lv && m.neighbor(e, i) == kNone) {
+        const Facet<3> f = m.facet(e, i);
+        for (VId u : f)
+          if (u != v) by_edge.emplace_back(u, f);
+      }
+  }
+  std::sort(by_edge.begin(), by_edge.end());
+  std::vector<VId> out;
+  for (std::size_t a = 0; a + 1 < by_edge.size(); ++a) {
+    if (by_edge[a].first != by_edge[a + 1].first) continue;
+    const auto& f = by_edge[a].second;
+    const auto& g = by_edge[a + 1].second;
+    VId other = kNone;  // g's vertex not in f
+    for (VId w : g)
+      if (std::find(f.begin(), f.end(), w) == f.end()) other = w;
+    bool crease = false;
+    for (Space sp : {Space::world, Space::material})
+      crease =
+          crease || pred::orient3d(m.position(sp, f[0]).data(), m.position(sp, f[1]).data(),
+                                   m.position(sp, f[2]).data(), m.position(sp, other).data()) != 0;
+    if (crease) out.push_back(by_edge[a].first);
+  }
+  return out;
 }
 
 // Sets the coordinates of p that every patch point shares exactly (the flat piece is
@@ -72,10 +120,31 @@ void snap(const Mesh<D>& m, const std::vector<VId>& patch, Space sp, Point<D>& p
 template <int D>
 typename Remesher<D>::SmoothingPlan Remesher<D>::plan_boundary_smoothing(VId v) const {
   SmoothingPlan plan;
-  const std::vector<VId> patch = boundary_patch<D>(m_, v);
-  if (patch.size() < static_cast<std::size_t>(D + 1) ||
-      !flat_with<D>(m_, patch, Space::world, nullptr, v) ||
-      !flat_with<D>(m_, patch, Space::material, nullptr, v)) {
+  const std::vector<VId> facets = boundary_facets<D>(m_, v);
+  // The vertices v moves towards: its boundary neighbours where the boundary around it is
+  // one line or plane; in 3D, on a feature edge (two planes), its two neighbours along it.
+  std::vector<VId> patch = boundary_patch<D>(m_, v);
+  bool one_piece = false;
+  {
+    std::vector<const double*> w, mat;
+    for (VId u : patch) {
+      w.push_back(m_.world(u).data());
+      mat.push_back(m_.material(u).data());
+    }
+    one_piece = exactly_flat<D>(w) && exactly_flat<D>(mat);
+  }
+  if (!one_piece) {
+    if constexpr (D == 3) {
+      patch = crease_neighbours(m_, v);
+      if (patch.size() != 2) patch.clear();  // a corner: three or more creases
+      if (!patch.empty()) patch.push_back(v);
+      std::sort(patch.begin(), patch.end());
+    } else {
+      patch.clear();
+    }
+  }
+  if (patch.size() < 3 || !flat_with<D>(m_, facets, Space::world, nullptr, v) ||
+      !flat_with<D>(m_, facets, Space::material, nullptr, v)) {
     plan.reason = Reason::boundary_not_flat;
     return plan;
   }
@@ -99,7 +168,7 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_boundary_smoothing(VId v) 
     Point<D> material;
     for (int k = 0; k < D; ++k) material[k] = x[k] + s * (target[k] - x[k]);
     snap<D>(m_, patch, Space::material, material);
-    if (!flat_with<D>(m_, patch, Space::material, &material, v)) {
+    if (!flat_with<D>(m_, facets, Space::material, &material, v)) {
       plan.reason = Reason::boundary_not_flat;
       continue;
     }
@@ -121,7 +190,7 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_boundary_smoothing(VId v) 
       if (!inside) continue;
     }
     snap<D>(m_, patch, Space::world, world);
-    if (!flat_with<D>(m_, patch, Space::world, &world, v)) {
+    if (!flat_with<D>(m_, facets, Space::world, &world, v)) {
       plan.reason = Reason::boundary_not_flat;
       continue;
     }

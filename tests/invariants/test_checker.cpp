@@ -213,3 +213,17 @@ TEST(CheckMesh, ReportsBrokenIncidenceAndAdjacency) {
   MeshTestAccess<2>::set_neighbor(b, 0, i, other);
   EXPECT_TRUE(check_mesh(b).has("adjacency"));
 }
+
+// The flat pieces a boundary may be re-tessellated on: one line in 2D; in 3D one or two
+// exact planes (two bound no volume), never three.
+TEST(FlatPieces, OnePlaneTwoPlanesButNotThree) {
+  const double o[] = {0, 0, 0}, x[] = {1, 0, 0}, y[] = {0, 1, 0}, z[] = {0, 0, 1}, xy[] = {1, 1, 0};
+  const double xz[] = {1, 0, 1}, yz[] = {0, 1, 1}, off[] = {1, 1, 1e-300};
+  EXPECT_TRUE(on_flat_pieces<3>({o, x, y, x, xy, y}));           // z = 0
+  EXPECT_TRUE(on_flat_pieces<3>({o, x, y, o, x, z, x, xz, z}));  // z = 0 and y = 0
+  EXPECT_FALSE(on_flat_pieces<3>({o, x, y, o, x, z, o, y, z}));  // a corner: x, y, z = 0
+  EXPECT_FALSE(on_flat_pieces<3>({o, x, y, x, off, y, o, y, yz, o, x, z}));  // a facet a hair off
+  const double a[] = {0, 0}, b[] = {1, 0}, c[] = {2, 0}, d[] = {2, 1e-300};
+  EXPECT_TRUE(on_flat_pieces<2>({a, b, b, c}));
+  EXPECT_FALSE(on_flat_pieces<2>({a, b, b, d}));
+}

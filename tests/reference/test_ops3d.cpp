@@ -586,9 +586,53 @@ TEST(BoundaryContraction3D, RefusesACornerAndABentBoundary) {
   ASSERT_NE(corner, kNone);
   ASSERT_NE(along, kNone);
   Remesher<3> r(m, Measure<3>(), config_full());
-  // The corner's boundary is three faces: not flat. The edge vertex (1,0,0) has two faces.
+  // The corner's boundary is three faces: it never goes. The edge vertex (1,0,0) may go
+  // into the corner along the feature edge they share.
   EXPECT_EQ(r.can_contract_edge(along, corner), Reason::boundary_not_flat);
-  EXPECT_EQ(r.can_contract_edge(corner, along), Reason::boundary_not_flat);
+  EXPECT_EQ(r.can_contract_edge(corner, along), Reason::ok);
+}
+
+TEST(BoundaryFeatureEdge3D, AVertexSlidesAndGoesAlongTheEdgeOfABox) {
+  // The vertex (2, 0, 0) on the edge y = z = 0 of a 4x4x2 grid, moved along it (both
+  // spaces): smoothing moves it back along the edge, and moved nearly onto (3, 0, 0) it
+  // is contracted into it; y and z stay exactly 0, the boundary stays the same.
+  for (double shift : {0.45, 0.9}) {
+    auto m = fixtures::grid3(4, 4, 2);
+    VId v = kNone, next = kNone, inward = kNone;
+    for (VId w = 0; w < m.vertex_slots(); ++w) {
+      if (m.world(w) == Point<3>{2, 0, 0}) v = w;
+      if (m.world(w) == Point<3>{3, 0, 0}) next = w;
+      if (m.world(w) == Point<3>{2, 1, 0}) inward = w;
+    }
+    ASSERT_NE(v, kNone);
+    Point<3> p = m.world(v);
+    p[0] += shift;
+    m.set_world(v, p);
+    m.set_material(v, p);
+    m.clear_journal();
+    ASSERT_TRUE(check_mesh(m).ok());
+    const auto snapshot = m;
+    const auto volume = total_measure(m, Space::material);
+    Remesher<3> r(m, Measure<3>(), config_full());
+    // Off the edge, into the face's interior: the boundary would change.
+    EXPECT_EQ(r.can_contract_edge(inward, v), Reason::boundary_not_flat);
+    if (shift < 0.5) {
+      ASSERT_EQ(r.smooth_boundary_vertex(v), Reason::ok);
+      EXPECT_LT(m.world(v)[0], 2 + shift);
+      EXPECT_EQ(m.world(v)[1], 0.0);
+      EXPECT_EQ(m.world(v)[2], 0.0);
+      EXPECT_EQ(m.material(v)[1], 0.0);
+      EXPECT_EQ(m.material(v)[2], 0.0);
+    } else {
+      ASSERT_EQ(r.contract_edge(next, v), Reason::ok);
+      EXPECT_EQ(r.stats().of(Op::boundary_contraction).applied, 1);
+      EXPECT_FALSE(m.vertex_alive(v));
+    }
+    EXPECT_TRUE(check_mesh(m).ok());
+    EXPECT_TRUE(total_measure(m, Space::material) == volume);
+    m.undo_to(0);
+    EXPECT_EQ(m.first_difference(snapshot), "");
+  }
 }
 
 // ---- 2-2 and 4-4 flips ---------------------------------------------------------------
