@@ -17,7 +17,7 @@ target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI
 
 # The remesher: journal-driven operations, passes, deformations, the run driver.
 add_library(revmesh_remesh remesher.cpp passes.cpp op_flip.cpp op_contract.cpp op_insert.cpp
-  op_smooth.cpp op_boundary_smooth.cpp op3_flip.cpp op3_flip22.cpp op3_face_removal.cpp op3_contract.cpp op3_insert.cpp deform.cpp trace.cpp run.cpp replay.cpp oracle.cpp)
+  op_smooth.cpp op_boundary_smooth.cpp op3_flip.cpp op3_flip22.cpp op3_split.cpp op3_face_removal.cpp op3_contract.cpp op3_insert.cpp deform.cpp trace.cpp run.cpp replay.cpp oracle.cpp)
 target_link_libraries(revmesh_remesh PUBLIC revmesh_invariants revmesh_core PRIVATE nlohmann_json::nlohmann_json
   simdjson::simdjson)
 # include/revmesh/oracle.hpp, the oracle API, is included as <revmesh/oracle.hpp>.

@@ -74,6 +74,9 @@ int main(int argc, char** argv) {
   r->add_option("--frames", run.frames, "all (default), none, or every K-th step");
   r->add_option("--out", run.out, "output directory (default out/run)");
   r->add_flag("--quiet", run.quiet, "no progress lines");
+  r->add_flag("--refine-boundary", run.refine_boundary,
+              "3D: split every boundary edge once before the first step (the thesis's "
+              "boundary refinement pass, fig. 5.5c)");
   r->add_flag("--retry-rejected", run.retry_rejected,
               "try again operations rejected before on an unchanged neighbourhood (slower; "
               "the result is the same, which this flag lets you check)");

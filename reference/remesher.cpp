@@ -80,6 +80,8 @@ const char* op_name(Op op) {
       return "boundary_smoothing";
     case Op::boundary_contraction:
       return "boundary_contraction";
+    case Op::edge_split:
+      return "edge_split";
     case Op::count:
       break;
   }
@@ -92,6 +94,8 @@ const char* op_trace_name(Op op) {
       return op_name(Op::smoothing);
     case Op::boundary_contraction:
       return op_name(Op::contraction);
+    case Op::edge_split:
+      return op_name(Op::insertion);
     default:
       return op_name(op);
   }
@@ -404,7 +408,7 @@ Reason Remesher<D>::judge(const Footprint<D>& fp, bool windings) {
     }
     worst_after = std::min(worst_after, measure_.goodness(m_, e));
   }
-  if (!(worst_after > worst_before)) return Reason::no_improvement;
+  if (!refining_ && !(worst_after > worst_before)) return Reason::no_improvement;
   last_touched_ = after;
   if (!windings) return Reason::ok;
   // Positive elements can still wrap twice around a vertex (when the deformation has

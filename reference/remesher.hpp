@@ -70,6 +70,7 @@ enum class Op : std::uint8_t {
   smoothing,
   boundary_smoothing,    // traced as smoothing
   boundary_contraction,  // traced as contraction
+  edge_split,            // traced as insertion (the boundary refinement pass)
   count
 };
 // The name reports and summary.json use (boundary variants named as such).
@@ -252,6 +253,12 @@ class Remesher {
   Star grow_star(EId t, const std::vector<EId>& taken) const;
   Reason insert_stars(const std::vector<Star>& stars);
   Reason insert_galaxy(const std::vector<EId>& seeds);
+  // Splits the edge a-b at its midpoint (op3_split.cpp; traced as an insertion): every tet
+  // around it becomes two. Not an improvement but a refinement: kept if valid.
+  Reason split_edge(VId a, VId b);
+  // The boundary refinement pass (thesis section 5.2.2, fig. 5.5c): every boundary edge
+  // split once, where its midpoint stays exactly on the boundary. Returns the splits kept.
+  std::size_t refine_boundary();
   // The 2-2 flip of the boundary edge a-c in two tets, its boundary faces coplanar
   // (op3_flip22.cpp).
   Reason flip22(VId a, VId c);
@@ -304,6 +311,8 @@ class Remesher {
  private:
   // The acceptance rule; `windings`: also the stars' winding (else the caller checks it).
   Reason judge(const Footprint<D>& fp, bool windings = true);
+  // The operation attempt() runs now asks for no strict improvement (a refinement).
+  bool refining_ = false;
   void note(Op op, Reason r);
   void in_pass(Pass pass, Reason r);
   // The rejection memory, consulted and fed only at top level: inside an operation the
@@ -377,6 +386,10 @@ template <>
 Reason Remesher<3>::remove_face(VId a, VId b, VId c);
 template <>
 Reason Remesher<3>::flip22(VId a, VId c);
+template <>
+Reason Remesher<3>::split_edge(VId a, VId b);
+template <>
+std::size_t Remesher<3>::refine_boundary();
 template <>
 typename Remesher<3>::Star Remesher<3>::grow_star(EId t, const std::vector<EId>& taken) const;
 template <>

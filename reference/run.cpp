@@ -128,6 +128,7 @@ class Driver {
   std::string error_;
   std::vector<std::uint8_t> boundary_;  // boundary vertex flags, for --move boundary
   int step_ = 0;                        // the step being deformed and remeshed
+  std::int64_t refined_ = 0;            // edges split by the boundary refinement pass
 };
 
 template <int D>
@@ -282,6 +283,22 @@ RunOutcome Driver<D>::run() {
     return out;
   }
   std::filesystem::create_directories(o_.out + "/frames");
+  if (o_.refine_boundary) {
+    if constexpr (D == 3) {
+      // The boundary refinement pass (thesis fig. 5.5c), journaled like any operation.
+      try {
+        refined_ = static_cast<std::int64_t>(remesher_.refine_boundary());
+      } catch (const InvariantViolation& e) {
+        print_error(std::string("boundary refinement: ") + e.what());
+        out.exit_code = kExitBug;
+        return out;
+      }
+    } else {
+      print_error("--refine-boundary is for tetrahedral meshes");
+      out.exit_code = kExitUsage;
+      return out;
+    }
+  }
   material_measure_ = total_measure(m_, Space::material);
   stats_ << "step,phase,worst,mean,elements,vertices,inverted,ops_applied,ops_rejected,seconds\n";
   initial_ = summarize(m_, measure_);
@@ -379,6 +396,7 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   j["verify"] = o_.verify;
   j["control_mesh"] = !o_.no_control_mesh;
   j["seed"] = o_.seed;
+  if (o_.refine_boundary) j["boundary_refinement"] = {{"edges_split", refined_}};
   j["steps_completed"] = steps_done_;
   auto phase_json = [](const QualitySummary& s) {
     nlohmann::ordered_json p;

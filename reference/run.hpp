@@ -30,6 +30,7 @@ struct RunOptions {
   std::string frames = "all";  // all | none | K
   std::string out = "out/run";
   bool quiet = false;
+  bool refine_boundary = false;         // the boundary refinement pass before the first step
   bool retry_rejected = false;          // RemeshConfig::remember_rejections off
   bool check_rejection_memory = false;  // tests: RemeshConfig::check_rejection_memory
 };
