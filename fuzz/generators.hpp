@@ -121,7 +121,7 @@ Mesh<D> random_mesh(int max_cells = 5) {
   std::array<int, 3> n{1, 1, 1};
   for (int k = 0; k < 3; ++k) n[k] = *rc::gen::inRange(1, max_cells + 1);
   if (D == 3)
-    for (int k = 0; k < 3; ++k) n[k] = std::min(n[k], 3);
+    for (int k = 0; k < 3; ++k) n[k] = std::min(n[k], 5);
   const Style style =
       *rc::gen::element(Style::dyadic, Style::coarse, Style::tiny, Style::anisotropic);
   Mesh<D> m = grid_mesh<D>(n);
@@ -134,8 +134,11 @@ Mesh<D> random_mesh(int max_cells = 5) {
   if (style == Style::anisotropic) scale[*rc::gen::inRange(0, D)] = *rc::gen::element(1e-3, 1e3);
   for (VId v = 0; v < m.vertex_slots(); ++v) {
     Point<D> p = m.world(v);
-    if (!m.is_boundary_vertex(v))
-      for (int k = 0; k < D; ++k) p[k] += unit * *rc::gen::inRange(-range, range + 1);
+    // Interior vertices move freely; boundary vertices within their faces or along their
+    // edges only (the coordinates of the box's sides stay exact), so that the boundary
+    // stays flat where it was and the boundary operations have something to improve.
+    for (int k = 0; k < D; ++k)
+      if (p[k] != 0 && p[k] != n[k]) p[k] += unit * *rc::gen::inRange(-range, range + 1);
     for (int k = 0; k < D; ++k) p[k] *= scale[k];
     m.set_world(v, p);
     m.set_material(v, p);

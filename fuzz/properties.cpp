@@ -49,30 +49,44 @@ int count_world_nonpositive(const Mesh<D>& m) {
 }
 
 // One random operation at a random place. Returns its reason. Kinds: 0 flip (2D) /
-// edge removal (3D), 1 contraction, 2 insertion, 3 smoothing, 4 2-3 flip (3D), 5 face
-// removal (3D: the better of a 2-3 flip and a multi-face removal).
+// edge removal (3D), 1 contraction (interior or boundary), 2 insertion, 3 smoothing,
+// 4 boundary smoothing; 3D only: 5 2-3 flip, 6 face removal (the better of a 2-3 flip and
+// a multi-face removal), 7 2-2 flip, 8 edge split.
 template <int D>
 Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind) {
   // gen::inRange scales its range with RapidCheck's size, which would make the later
-  // kinds (the 2-3 flip) rare; at the nominal size every kind is equally likely.
-  kind = *rc::gen::resize(rc::kNominalSize, rc::gen::inRange(0, D == 2 ? 4 : 6));
+  // kinds rare; at the nominal size every kind is equally likely.
+  kind = *rc::gen::resize(rc::kNominalSize, rc::gen::inRange(0, D == 2 ? 5 : 9));
   std::vector<EId> alive;
   for (EId e = 0; e < m.element_slots(); ++e)
     if (m.element_alive(e)) alive.push_back(e);
-  // Half of the time the worst element (where the passes would act), else any.
-  EId e = alive[*rc::gen::inRange<std::size_t>(0, alive.size())];
+  // Half of the time the worst element (where the passes would act), else any; for the
+  // boundary kinds, an element on the boundary.
+  const bool boundary_kind = kind == 4 || kind == 7;
+  std::vector<EId> pool;
+  for (EId f : alive) {
+    bool on_boundary = false;
+    for (VId v : m.element(f)) on_boundary = on_boundary || m.is_boundary_vertex(v);
+    if (!boundary_kind || on_boundary) pool.push_back(f);
+  }
+  if (pool.empty()) pool = alive;
+  EId e = pool[*rc::gen::inRange<std::size_t>(0, pool.size())];
   if (*rc::gen::arbitrary<bool>())
-    for (EId f : alive)
+    for (EId f : pool)
       if (r.measure().goodness(m, f) < r.measure().goodness(m, e)) e = f;
   const auto s = m.element(e);
   int i = *rc::gen::inRange(0, D + 1);
-  const int j = (i + 1 + *rc::gen::inRange(0, D)) % (D + 1);
-  if (kind == 3)  // smoothing: prefer an interior vertex of e
+  int j = (i + 1 + *rc::gen::inRange(0, D)) % (D + 1);
+  if (kind == 3 || kind == 4)  // (boundary) smoothing: prefer an interior / boundary vertex
     for (int k = 0; k <= D; ++k)
-      if (!m.is_boundary_vertex(s[(i + k) % (D + 1)])) {
+      if (m.is_boundary_vertex(s[(i + k) % (D + 1)]) == (kind == 4)) {
         i = (i + k) % (D + 1);
         break;
       }
+  if (kind == 7)  // a boundary edge of e, if it has one
+    for (int a = 0; a <= D; ++a)
+      for (int b = a + 1; b <= D; ++b)
+        if (m.is_boundary_vertex(s[a]) && m.is_boundary_vertex(s[b])) i = a, j = b;
   switch (kind) {
     case 0:
       if constexpr (D == 2)
@@ -85,18 +99,24 @@ Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind) {
       return r.insert_vertex(e);
     case 3:
       return r.smooth_vertex(s[i]);
+    case 4:
+      return r.smooth_boundary_vertex(s[i]);
     default:
       if constexpr (D == 3) {
         const Facet<3> f = m.facet(e, i);
-        return kind == 4 ? r.flip23(f[0], f[1], f[2]) : r.remove_face(f[0], f[1], f[2]);
+        if (kind == 5) return r.flip23(f[0], f[1], f[2]);
+        if (kind == 6) return r.remove_face(f[0], f[1], f[2]);
+        if (kind == 7) return r.flip22(s[i], s[j]);
+        return r.split_edge(s[i], s[j]);
       }
       return Reason::ok;
   }
 }
 
 const char* kind_name(int dim, int k) {
-  static const char* names[] = {"flip",      "contraction", "insertion",
-                                "smoothing", "flip23",      "face_removal"};
+  static const char* names[] = {
+      "flip",   "contraction",  "insertion", "smoothing", "boundary_smoothing",
+      "flip23", "face_removal", "flip22",    "edge_split"};
   return dim == 3 && k == 0 ? "edge_removal" : names[k];
 }
 
@@ -118,7 +138,7 @@ double random_threshold(const Measure<D>& q) {
 // checker in full mode runs inside attempt()), and its undo restores the snapshot.
 template <int D>
 void keep_invariants_and_undo() {
-  Mesh<D> m = random_mesh<D>(D == 2 ? 5 : 3);
+  Mesh<D> m = random_mesh<D>(5);
   RC_ASSERT(check_mesh(m).ok());
   random_world_motion(m, *rc::gen::element(0.0, 0.2, 0.5));
   m.clear_journal();
