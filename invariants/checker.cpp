@@ -889,6 +889,49 @@ bool on_flat_pieces(const std::vector<const double*>& pts) {
   }
 }
 
+namespace {
+
+// The connected pieces of a set of facets, two facets joined when they share a ridge (a
+// vertex in 2D, an edge in 3D); each piece as indices into `facets`, in increasing order.
+template <int D>
+std::vector<std::vector<int>> changed_pieces(
+    const std::vector<std::pair<Facet<D>, bool>>& facets) {
+  const int n = static_cast<int>(facets.size());
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  // Every ridge with its facet; equal ridges become adjacent when sorted.
+  std::vector<std::pair<std::array<VId, D - 1>, int>> ridges;
+  for (int f = 0; f < n; ++f)
+    for (int skip = 0; skip < D; ++skip) {
+      std::array<VId, D - 1> ridge{};
+      for (int i = 0, k = 0; i < D; ++i)
+        if (i != skip) ridge[k++] = facets[f].first[i];
+      std::sort(ridge.begin(), ridge.end());
+      ridges.push_back({ridge, f});
+    }
+  std::sort(ridges.begin(), ridges.end());
+  for (std::size_t i = 1; i < ridges.size(); ++i)
+    if (ridges[i].first == ridges[i - 1].first)
+      parent[root(ridges[i].second)] = root(ridges[i - 1].second);
+  std::vector<std::vector<int>> pieces;
+  std::vector<int> piece_of(n, -1);
+  for (int f = 0; f < n; ++f) {
+    int& p = piece_of[root(f)];
+    if (p < 0) {
+      p = static_cast<int>(pieces.size());
+      pieces.emplace_back();
+    }
+    pieces[p].push_back(f);
+  }
+  return pieces;
+}
+
+}  // namespace
+
 template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt) {
   CheckReport r;
@@ -1008,7 +1051,7 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
       r.add(std::move(v), opt.max_examples);
     }
   }
-  std::vector<const double*> flat_world, flat_material;
+  std::vector<std::pair<Facet<D>, bool>> leftover;  // changed boundary facets, was_before
   auto leftover_problem = [&](const Facet<D>& key, bool was_before) {
     // Such a facet must be on the mesh boundary: no element outside the region holds it.
     const auto holders = m.elements_containing(key.data(), D);
@@ -1023,23 +1066,38 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
                                   : " bounds the new elements but is not on the mesh boundary")};
       r.add(std::move(v), opt.max_examples);
     }
-    for (VId w : key) {
-      flat_world.push_back(fp.position_before(m, Space::world, w).data());
-      flat_material.push_back(fp.position_before(m, Space::material, w).data());
-    }
+    leftover.push_back({key, was_before});
   };
   for (const auto& [key, parity] : only_before) leftover_problem(key, true);
   for (const auto& [key, parity] : only_after) leftover_problem(key, false);
-  // The changed boundary facets, before and after, on one exact line (2D) or on at most
-  // two exact planes (3D): then the old and the new ones cover the same point set (their
-  // difference is a closed surface on those planes, and two planes bound no volume).
-  if (!on_flat_pieces<D>(flat_world) || !on_flat_pieces<D>(flat_material)) {
+  // Each connected piece of the change (old and new boundary facets joined through shared
+  // ridges) on one exact line (2D) or on at most two exact planes (3D): then its old and
+  // new facets cover the same point set. (Their difference is a cycle: outside the piece
+  // the boundary is the same. A cycle on a line, or on two planes, is zero: on each plane
+  // its part has a boundary only on the planes' common line, so its winding number is
+  // constant on either side of that line, hence zero.)
+  for (const auto& piece : changed_pieces<D>(leftover)) {
+    bool flat = true;
+    for (Space sp : {Space::world, Space::material}) {
+      std::vector<const double*> pts;
+      for (int f : piece)
+        for (VId w : leftover[f].first)
+          pts.push_back(leftover[f].second ? fp.position_before(m, sp, w).data()
+                                           : m.position(sp, w).data());
+      flat = flat && on_flat_pieces<D>(pts);
+    }
+    if (flat) continue;
+    std::vector<VId> where;
+    for (int f : piece) where.insert(where.end(), leftover[f].first.begin(), leftover[f].first.end());
+    std::sort(where.begin(), where.end());
+    where.erase(std::unique(where.begin(), where.end()), where.end());
     Violation v{Invariant::I4_domain,
                 "boundary_changed",
                 {},
-                {},
-                "boundary facets were re-tessellated but not within one exact line (2D) or "
-                "two exact planes (3D)"};
+                to_ids(where),
+                "boundary facets around " + ids_text(to_ids(where)) +
+                    " were re-tessellated but not within one exact line (2D) or two exact "
+                    "planes (3D)"};
     r.add(std::move(v), opt.max_examples);
   }
   // The local check, less its orientation verdicts: those were judged above (for world

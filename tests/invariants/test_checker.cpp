@@ -2,11 +2,13 @@
 // kind of violation and the offending ids.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <utility>
 
 #include "fixtures.hpp"
 #include "invariants/checker.hpp"
+#include "predicates/predicates.hpp"
 
 using namespace revmesh;
 
@@ -226,4 +228,55 @@ TEST(FlatPieces, OnePlaneTwoPlanesButNotThree) {
   const double a[] = {0, 0}, b[] = {1, 0}, c[] = {2, 0}, d[] = {2, 1e-300};
   EXPECT_TRUE(on_flat_pieces<2>({a, b, b, c}));
   EXPECT_FALSE(on_flat_pieces<2>({a, b, b, d}));
+}
+
+// The flat-boundary rule applies to each connected piece of an operation's change: three
+// 2-2 flips, each of a quadrilateral on its own plane (z = 0, x = 10, y = 10), are one
+// valid change although the three pieces span three planes; one quadrilateral bent out of
+// its plane is not.
+TEST(Checker, EachConnectedPieceOfABoundaryChangeIsFlatOnItsOwn) {
+  // A thin rhombus a-c-b-d in z = 0 (a-c its long diagonal) under the apex p, its copies
+  // turned by cyclic permutations of the axes (which keep orientations) and moved apart.
+  const std::array<std::array<double, 3>, 5> blob = {
+      {{0, 0, 0}, {2, 0, 0}, {1, -0.3, 0}, {1, 0.3, 0}, {1, 0, 1}}};
+  auto build = [&](double bend) {
+    std::vector<std::array<double, 3>> pts;
+    std::vector<std::array<VId, 4>> els;
+    for (int copy = 0; copy < 3; ++copy) {
+      const VId o = static_cast<VId>(pts.size());
+      for (auto q : blob) {
+        if (copy == 0 && q[1] > 0 && q[2] == 0) q[2] = bend;  // d, lifted or not
+        if (copy == 0) pts.push_back(q);
+        if (copy == 1) pts.push_back({10 + q[2], q[0], q[1]});
+        if (copy == 2) pts.push_back({q[1], 10 + q[2], q[0]});
+      }
+      els.push_back({o + 0, o + 1, o + 4, o + 2});  // a c p b
+      els.push_back({o + 0, o + 1, o + 3, o + 4});  // a c d p
+    }
+    return fixtures::make<3>(pts, els);
+  };
+  auto flip_all = [](Mesh<3>& m) {
+    const auto mark = m.mark();
+    for (int copy = 0; copy < 3; ++copy) {
+      const VId a = 5 * copy, c = a + 1, b = a + 2, d = a + 3, p = a + 4;
+      m.remove_element(2 * copy);
+      m.remove_element(2 * copy + 1);
+      for (std::array<VId, 4> t : {std::array<VId, 4>{b, d, p, a}, std::array<VId, 4>{b, d, p, c}}) {
+        if (pred::orient3d(m.world(t[0]).data(), m.world(t[1]).data(), m.world(t[2]).data(),
+                           m.world(t[3]).data()) < 0)
+          std::swap(t[0], t[1]);
+        m.add_element(t);
+      }
+    }
+    return check_operation(m, footprint_since(m, mark));
+  };
+  auto flat = build(0.0);
+  ASSERT_TRUE(check_mesh(flat).ok()) << check_mesh(flat).summary();
+  const auto ok = flip_all(flat);
+  EXPECT_TRUE(ok.ok()) << ok.summary();
+  EXPECT_TRUE(check_mesh(flat).ok()) << check_mesh(flat).summary();
+  auto bent = build(0.01);
+  ASSERT_TRUE(check_mesh(bent).ok()) << check_mesh(bent).summary();
+  const auto bad = flip_all(bent);
+  EXPECT_TRUE(bad.has("boundary_changed")) << bad.summary();
 }
