@@ -894,8 +894,7 @@ namespace {
 // The connected pieces of a set of facets, two facets joined when they share a ridge (a
 // vertex in 2D, an edge in 3D); each piece as indices into `facets`, in increasing order.
 template <int D>
-std::vector<std::vector<int>> changed_pieces(
-    const std::vector<std::pair<Facet<D>, bool>>& facets) {
+std::vector<std::vector<int>> changed_pieces(const std::vector<std::pair<Facet<D>, bool>>& facets) {
   const int n = static_cast<int>(facets.size());
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -1088,7 +1087,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     }
     if (flat) continue;
     std::vector<VId> where;
-    for (int f : piece) where.insert(where.end(), leftover[f].first.begin(), leftover[f].first.end());
+    for (int f : piece)
+      where.insert(where.end(), leftover[f].first.begin(), leftover[f].first.end());
     std::sort(where.begin(), where.end());
     where.erase(std::unique(where.begin(), where.end()), where.end());
     Violation v{Invariant::I4_domain,

@@ -261,7 +261,8 @@ TEST(Checker, EachConnectedPieceOfABoundaryChangeIsFlatOnItsOwn) {
       const VId a = 5 * copy, c = a + 1, b = a + 2, d = a + 3, p = a + 4;
       m.remove_element(2 * copy);
       m.remove_element(2 * copy + 1);
-      for (std::array<VId, 4> t : {std::array<VId, 4>{b, d, p, a}, std::array<VId, 4>{b, d, p, c}}) {
+      for (std::array<VId, 4> t :
+           {std::array<VId, 4>{b, d, p, a}, std::array<VId, 4>{b, d, p, c}}) {
         if (pred::orient3d(m.world(t[0]).data(), m.world(t[1]).data(), m.world(t[2]).data(),
                            m.world(t[3]).data()) < 0)
           std::swap(t[0], t[1]);
