@@ -21,20 +21,21 @@ if(REVMESH_LIBFUZZER)
   # The readers and writers themselves, instrumented for coverage (no GMP/CGAL needed).
   add_library(revmesh_fuzz_io OBJECT
     ${PROJECT_SOURCE_DIR}/reference/io.cpp ${PROJECT_SOURCE_DIR}/reference/io_vtu.cpp
+    ${PROJECT_SOURCE_DIR}/reference/io_vtk.cpp
     ${PROJECT_SOURCE_DIR}/reference/io_msh.cpp ${PROJECT_SOURCE_DIR}/reference/io_medit.cpp
     ${PROJECT_SOURCE_DIR}/reference/io_tetgen.cpp)
   target_include_directories(revmesh_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR})
   target_compile_options(revmesh_fuzz_io PUBLIC -fsanitize=fuzzer-no-link ${REVMESH_FUZZ_FLAGS})
   target_link_libraries(revmesh_fuzz_io PUBLIC ZLIB::ZLIB)
-  # fuzz_read_vtu, fuzz_read_msh, fuzz_read_medit, fuzz_read_tetgen.
-  foreach(format vtu msh medit tetgen)
+  # fuzz_read_vtu, fuzz_read_vtk, fuzz_read_msh, fuzz_read_medit, fuzz_read_tetgen.
+  foreach(format vtu vtk msh medit tetgen)
     add_executable(fuzz_read_${format} fuzz_read_mesh.cpp)
     target_compile_definitions(fuzz_read_${format} PRIVATE REVMESH_FUZZ_FORMAT="${format}")
     target_link_libraries(fuzz_read_${format} PRIVATE revmesh_fuzz_io)
     target_link_options(fuzz_read_${format} PRIVATE -fsanitize=fuzzer ${REVMESH_FUZZ_FLAGS})
   endforeach()
-  add_custom_target(fuzz_harnesses DEPENDS fuzz_read_vtu fuzz_read_msh fuzz_read_medit
-    fuzz_read_tetgen)
+  add_custom_target(fuzz_harnesses DEPENDS fuzz_read_vtu fuzz_read_vtk fuzz_read_msh
+    fuzz_read_medit fuzz_read_tetgen)
 endif()
 
 # Trace reader and replay: the same idea (trace_check.hpp), with its own runner.

@@ -1,7 +1,7 @@
 // Replays saved fuzz inputs through the fuzz harness check (read_mesh_check.hpp), built with
 // the normal compiler and run by ctest (fuzz_regressions). Arguments: files or directories
 // (searched recursively; a directory that does not exist is skipped). The format comes from
-// the file extension: .vtu, .msh, .mesh, .tetgen (packed .node + "\n#ELE\n" + .ele).
+// the file extension: .vtu, .vtk, .msh, .mesh, .tetgen (packed .node + "\n#ELE\n" + .ele).
 // Exit status 1 if any input shows a bug or has an unknown extension.
 #include <algorithm>
 #include <cstdio>
@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     if (ext == "jsonl") continue;  // trace inputs: fuzz_trace_regressions runs those
     revmesh::fuzz::Format f{};
     if (!revmesh::fuzz::format_from_name(ext, f)) {
-      std::cout << p.string() << ": FAIL: unknown extension (.vtu .msh .mesh .tetgen)\n";
+      std::cout << p.string() << ": FAIL: unknown extension (.vtu .vtk .msh .mesh .tetgen)\n";
       ++failures;
       continue;
     }

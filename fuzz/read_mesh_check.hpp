@@ -32,7 +32,7 @@
 
 namespace revmesh::fuzz {
 
-enum class Format { vtu, msh, medit, tetgen };
+enum class Format { vtu, vtk, msh, medit, tetgen };
 
 inline constexpr std::string_view kTetgenSeparator = "\n#ELE\n";
 
@@ -40,6 +40,8 @@ inline constexpr std::string_view kTetgenSeparator = "\n#ELE\n";
 inline bool format_from_name(std::string_view n, Format& f) {
   if (n == "vtu")
     f = Format::vtu;
+  else if (n == "vtk")
+    f = Format::vtk;
   else if (n == "msh")
     f = Format::msh;
   else if (n == "medit" || n == "mesh")
@@ -55,6 +57,8 @@ inline const char* format_name(Format f) {
   switch (f) {
     case Format::vtu:
       return "vtu";
+    case Format::vtk:
+      return "vtk";
     case Format::msh:
       return "msh";
     case Format::medit:
@@ -89,8 +93,8 @@ class Checker {
     dir_ = b.data();
   }
   ~Checker() {
-    for (const char* n :
-         {"in.vtu", "in.msh", "in.mesh", "in.node", "in.ele", "rt.vtu", "rt.msh", "rt.mesh"})
+    for (const char* n : {"in.vtu", "in.vtk", "in.msh", "in.mesh", "in.node", "in.ele", "rt.vtu",
+                          "rt.msh", "rt.mesh"})
       ::unlink((dir_ + "/" + n).c_str());
     ::rmdir(dir_.c_str());
   }
@@ -107,6 +111,9 @@ class Checker {
     switch (f) {
       case Format::vtu:
         path = put("in.vtu", input);
+        break;
+      case Format::vtk:
+        path = put("in.vtk", input);
         break;
       case Format::msh:
         path = put("in.msh", input);
@@ -240,8 +247,9 @@ class Checker {
     if (m.cells.empty()) return "a mesh with no cells was accepted";
     if (!m.material.empty() && m.material.size() != m.world.size())
       return "material size differs from world size";
-    if (!m.cell_quality.empty() && m.cell_quality.size() != m.num_cells())
-      return "cell_quality size differs from the cell count";
+    if (!m.cell_names.empty() && m.cell_names.size() != m.num_cells())
+      return "cell_names size differs from the cell count";
+    if (!m.point_fields.empty() || !m.cell_fields.empty()) return "a reader returned fields";
     const std::size_t nv = m.num_vertices();
     for (std::size_t i = 0; i < m.cells.size(); ++i)
       if (m.cells[i] < 0 || static_cast<std::size_t>(m.cells[i]) >= nv)

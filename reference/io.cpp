@@ -205,13 +205,14 @@ std::int64_t Scanner::to_integer(std::string_view tok, std::int64_t lo, std::int
 
 RawMesh finish_mesh(const std::string& file, std::vector<double>&& xyz,
                     std::vector<double>&& material_xyz, std::vector<std::int32_t>&& tris,
-                    std::vector<std::int32_t>&& tets) {
+                    std::vector<std::int32_t>&& tets, CellNames&& names) {
   RawMesh m;
   if (!tets.empty()) {
     m.dim = 3;
     m.world = std::move(xyz);
     m.material = std::move(material_xyz);
     m.cells = std::move(tets);
+    if (names.tets.size() == m.num_cells()) m.cell_names = std::move(names.tets);
     return m;
   }
   if (tris.empty()) fail_file(file, "no triangles or tetrahedra");
@@ -239,6 +240,7 @@ RawMesh finish_mesh(const std::string& file, std::vector<double>&& xyz,
     }
   }
   m.cells = std::move(tris);
+  if (names.tris.size() == m.num_cells()) m.cell_names = std::move(names.tris);
   return m;
 }
 
@@ -252,8 +254,17 @@ void check_for_write(const std::string& path, const RawMesh& m) {
     bad("too many vertices");
   if (!m.material.empty() && m.material.size() != m.world.size())
     bad("material size differs from world size");
-  if (!m.cell_quality.empty() && m.cell_quality.size() != m.num_cells())
-    bad("cell_quality size differs from the cell count");
+  if (!m.cell_names.empty() && m.cell_names.size() != m.num_cells())
+    bad("cell_names size differs from the cell count");
+  for (const auto* fields : {&m.point_fields, &m.cell_fields})
+    for (const RawMesh::Field& f : *fields) {
+      const std::size_t n = fields == &m.point_fields ? nv : m.num_cells();
+      if (f.components < 1 || f.values.size() != n * static_cast<std::size_t>(f.components))
+        bad("field " + f.name + " has " + std::to_string(f.values.size()) + " values, not " +
+            std::to_string(n) + " tuples of " + std::to_string(f.components));
+      if (f.name.empty() || f.name.find_first_of("\"<>&\n") != std::string::npos)
+        bad("field name '" + printable(f.name) + "' cannot be written");
+    }
   for (std::size_t i = 0; i < m.cells.size(); ++i) {
     if (m.cells[i] < 0 || static_cast<std::size_t>(m.cells[i]) >= nv)
       bad("element " + std::to_string(i / (m.dim + 1)) + ": vertex id " +
@@ -288,11 +299,12 @@ RawMesh read_mesh(const std::string& path) {
     std::string stem = path.substr(0, path.size() - ext.size());
     return detail::read_tetgen(stem + "node", stem + "ele");
   }
-  if (ext != "vtu" && ext != "msh" && ext != "mesh")
-    detail::fail_file(path, "unknown extension (expected .vtu, .msh, .mesh, .node or .ele)");
+  if (ext != "vtu" && ext != "vtk" && ext != "msh" && ext != "mesh")
+    detail::fail_file(path, "unknown extension (expected .vtu, .vtk, .msh, .mesh, .node or .ele)");
   std::string buf = detail::read_whole_file(path);
   if (buf.empty()) detail::fail_line(path, 1, "empty file");
   if (ext == "vtu") return detail::read_vtu(path, buf);
+  if (ext == "vtk") return detail::read_vtk(path, buf);
   if (ext == "msh") return detail::read_msh(path, buf);
   return detail::read_medit(path, buf);
 }
@@ -310,6 +322,11 @@ void write_mesh(const std::string& path, const RawMesh& mesh, const WriteOptions
   else
     content = detail::write_medit(mesh);
   write_file_atomic(path, content);
+}
+
+std::string cell_name(const RawMesh& raw, std::size_t c) {
+  return std::to_string(c < raw.cell_names.size() ? raw.cell_names[c]
+                                                  : static_cast<std::int64_t>(c));
 }
 
 std::string format_double(double x) {

@@ -1,4 +1,5 @@
-// Mesh files: VTK XML .vtu, gmsh .msh (2.2 and 4.1 ASCII), Medit .mesh, TetGen .node/.ele.
+// Mesh files: VTK XML .vtu, legacy VTK .vtk (read), gmsh .msh (2.2 and 4.1, ASCII and binary
+// read, ASCII written), Medit .mesh, TetGen .node/.ele (read).
 //
 // The readers produce a RawMesh: a plain soup of coordinates and vertex-id tuples with no
 // validity assumed (the invariant checker decides validity). Every malformed input raises
@@ -15,11 +16,22 @@
 namespace revmesh::io {
 
 struct RawMesh {
-  int dim = 0;                       // 2 (triangles) or 3 (tetrahedra)
-  std::vector<double> world;         // dim coordinates per vertex
-  std::vector<double> material;      // empty, or dim coordinates per vertex
-  std::vector<std::int32_t> cells;   // dim+1 vertex ids per cell, 0-based
-  std::vector<double> cell_quality;  // empty, or one value per cell (written as cell data)
+  int dim = 0;                      // 2 (triangles) or 3 (tetrahedra)
+  std::vector<double> world;        // dim coordinates per vertex
+  std::vector<double> material;     // empty, or dim coordinates per vertex
+  std::vector<std::int32_t> cells;  // dim+1 vertex ids per cell, 0-based
+  // What the file calls each cell, for messages (empty: cells are named 0, 1, ...): a
+  // gmsh element tag, a Medit or TetGen element number, a .vtu / .vtk cell index.
+  std::vector<std::int64_t> cell_names;
+  // Extra data written with the mesh (not read back): point fields (one tuple per vertex)
+  // and cell fields (one tuple per cell). .vtu and .msh carry them; .mesh does not.
+  struct Field {
+    std::string name;
+    int components = 1;
+    std::vector<double> values;
+    bool integer = false;  // written as Int64 in .vtu (ids)
+  };
+  std::vector<Field> point_fields, cell_fields;
 
   std::size_t num_vertices() const { return dim ? world.size() / dim : 0; }
   std::size_t num_cells() const { return dim ? cells.size() / (dim + 1) : 0; }
@@ -38,7 +50,7 @@ struct WriteOptions {
   MshVersion msh = MshVersion::v41;
 };
 
-// Reads by extension: .vtu, .msh, .mesh, .node or .ele (TetGen: the other file is found
+// Reads by extension: .vtu, .vtk, .msh, .mesh, .node or .ele (TetGen: the other file is found
 // beside it). Lower-dimensional elements (lines, points, and triangles in a tet mesh) are
 // skipped. A 2D mesh is one with triangles and no tetrahedra; its z coordinates must be 0.
 RawMesh read_mesh(const std::string& path);
@@ -46,6 +58,9 @@ RawMesh read_mesh(const std::string& path);
 // Writes by extension: .vtu, .msh or .mesh. Coordinates in shortest round-trip form
 // (ASCII) or raw IEEE doubles (binary); both read back bit-identical.
 void write_mesh(const std::string& path, const RawMesh& mesh, const WriteOptions& opt = {});
+
+// The name of cell c in messages: raw.cell_names[c], or c.
+std::string cell_name(const RawMesh& raw, std::size_t c);
 
 // Shortest decimal form that parses back to the same double ("1", "0.1", "-2.5e-300").
 std::string format_double(double x);

@@ -84,12 +84,17 @@ inline std::size_t reserve_cap(std::int64_t count, std::size_t bytes_left) {
   return c < bytes_left ? c : bytes_left;
 }
 
+// What the file calls its triangles and tetrahedra (RawMesh::cell_names), one name each.
+struct CellNames {
+  std::vector<std::int64_t> tris, tets;
+};
+
 // Builds the RawMesh from 3D coordinates (3 per vertex), optional material (3 per vertex)
 // and triangles/tetrahedra (0-based ids, already range-checked). Tetrahedra present: dim 3,
 // triangles dropped. Else dim 2: every z (and material z) must be exactly 0.
 RawMesh finish_mesh(const std::string& file, std::vector<double>&& xyz,
                     std::vector<double>&& material_xyz, std::vector<std::int32_t>&& tris,
-                    std::vector<std::int32_t>&& tets);
+                    std::vector<std::int32_t>&& tets, CellNames&& names);
 
 // Checks a mesh before writing (sizes, ids in range, finite coordinates).
 void check_for_write(const std::string& path, const RawMesh& m);
@@ -110,6 +115,7 @@ RawMesh read_vtu(const std::string& file, const std::string& buf);
 RawMesh read_msh(const std::string& file, const std::string& buf);
 RawMesh read_medit(const std::string& file, const std::string& buf);
 RawMesh read_tetgen(const std::string& node_file, const std::string& ele_file);
+RawMesh read_vtk(const std::string& file, const std::string& buf);
 std::string write_vtu(const RawMesh& m, VtuEncoding enc);
 std::string write_msh(const RawMesh& m, MshVersion v);
 std::string write_medit(const RawMesh& m);

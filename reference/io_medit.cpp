@@ -59,6 +59,7 @@ RawMesh read_medit(const std::string& file, const std::string& buf) {
   bool have_vertices = false, ended = false;
   std::vector<double> xyz;
   std::vector<std::int32_t> tris, tets;
+  CellNames names;  // Medit numbers each kind of element from 1, in file order
   std::int64_t nv = 0;
   while (!ended) {
     if (!sc.has_token() && !sc.next_line()) sc.fail("unexpected end of file, expected End");
@@ -97,6 +98,7 @@ RawMesh read_medit(const std::string& file, const std::string& buf) {
                     printable(t) + "' out of range [1, " + std::to_string(nv) + "]");
           out.push_back(static_cast<std::int32_t>(id - 1));
         }
+        (tet ? names.tets : names.tris).push_back(static_cast<std::int64_t>(out.size() / k));
         sc.any_integer(std::numeric_limits<std::int64_t>::min(),
                        std::numeric_limits<std::int64_t>::max(), "element reference");
       }
@@ -110,7 +112,7 @@ RawMesh read_medit(const std::string& file, const std::string& buf) {
     }
   }
   if (!have_vertices) fail_file(file, "no Vertices section");
-  return finish_mesh(file, std::move(xyz), {}, std::move(tris), std::move(tets));
+  return finish_mesh(file, std::move(xyz), {}, std::move(tris), std::move(tets), std::move(names));
 }
 
 std::string write_medit(const RawMesh& m) {

@@ -47,6 +47,7 @@ RawMesh read_tetgen(const std::string& node_file, const std::string& ele_file) {
     if (sc.next_line()) sc.fail("extra data after the last point");
   }
   std::vector<std::int32_t> tris, tets;
+  CellNames names;  // TetGen's element numbers
   {
     std::string buf = read_whole_file(ele_file);
     Scanner sc(buf, ele_file, '#');
@@ -77,12 +78,14 @@ RawMesh read_tetgen(const std::string& node_file, const std::string& ele_file) {
                   std::to_string(first) + ", " + std::to_string(first + nv - 1) + "]");
         if (j < corners) out.push_back(static_cast<std::int32_t>(id - first));
       }
+      (corners == 4 ? names.tets : names.tris).push_back(en);
       for (std::int64_t a = 0; a < nattr; ++a) sc.real("attribute");
       sc.expect_end_of_line();
     }
     if (sc.next_line()) sc.fail("extra data after the last element");
   }
-  return finish_mesh(node_file, std::move(xyz), {}, std::move(tris), std::move(tets));
+  return finish_mesh(node_file, std::move(xyz), {}, std::move(tris), std::move(tets),
+                     std::move(names));
 }
 
 }  // namespace revmesh::io::detail

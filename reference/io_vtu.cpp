@@ -710,6 +710,7 @@ class VtuReader {
     }
 
     std::vector<std::int32_t> tris, tets;
+    CellNames names;  // cell indices, as ParaView numbers cells
     std::int64_t start = 0;
     for (std::size_t c = 0; c < nc; ++c) {
       std::int64_t end = off[c];
@@ -730,6 +731,7 @@ class VtuReader {
             " not supported (5 triangle, 10 tetrahedron; 1-4 skipped)");
       }
       if (out) {
+        (out == &tets ? names.tets : names.tris).push_back(static_cast<std::int64_t>(c));
         for (std::int64_t j = start; j < end; ++j) {
           std::int64_t id = cv[static_cast<std::size_t>(j)];
           if (id < 0 || id >= npoints_)
@@ -740,7 +742,8 @@ class VtuReader {
       }
       start = end;
     }
-    return finish_mesh(file_, std::move(xyz), std::move(mat), std::move(tris), std::move(tets));
+    return finish_mesh(file_, std::move(xyz), std::move(mat), std::move(tris), std::move(tets),
+                       std::move(names));
   }
 
   const std::string& file_;
@@ -890,15 +893,27 @@ std::string write_vtu(const RawMesh& m, VtuEncoding enc) {
       return static_cast<int>(c) < d ? v[p * d + c] : 0.0;
     };
   };
-  if (!m.material.empty()) {
+  auto fields = [&](const std::vector<RawMesh::Field>& fs) {
+    for (const RawMesh::Field& f : fs) {
+      const std::size_t n = f.values.size();
+      if (f.integer)
+        data_array<std::int64_t>(s, "Int64", f.name.c_str(), f.components, n, enc,
+                                 [&](std::size_t i) { return std::int64_t(f.values[i]); });
+      else
+        data_array<double>(s, "Float64", f.name.c_str(), f.components, n, enc,
+                           [&](std::size_t i) { return f.values[i]; });
+    }
+  };
+  if (!m.material.empty() || !m.point_fields.empty()) {
     s += "      <PointData>\n";
-    data_array<double>(s, "Float64", "material", 3, 3 * nv, enc, coord(m.material));
+    if (!m.material.empty())
+      data_array<double>(s, "Float64", "material", 3, 3 * nv, enc, coord(m.material));
+    fields(m.point_fields);
     s += "      </PointData>\n";
   }
-  if (!m.cell_quality.empty()) {
+  if (!m.cell_fields.empty()) {
     s += "      <CellData>\n";
-    data_array<double>(s, "Float64", "quality", 1, nc, enc,
-                       [&](std::size_t i) { return m.cell_quality[i]; });
+    fields(m.cell_fields);
     s += "      </CellData>\n";
   }
   s += "      <Points>\n";

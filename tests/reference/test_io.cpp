@@ -167,7 +167,7 @@ TEST_P(RoundTrip, BitIdentical) {
   const int dim = std::get<1>(GetParam());
   TmpDir dir;
   RawMesh m = tricky(dim);
-  m.cell_quality.assign(m.num_cells(), 0.25);
+  m.cell_fields.push_back({"quality", 1, std::vector<double>(m.num_cells(), 0.25)});
   std::string p = dir.file(std::string("m.") + c.ext);
   write_mesh(p, m, c.opt);
   RawMesh r = read_mesh(p);
@@ -182,7 +182,7 @@ TEST_P(RoundTrip, BitIdentical) {
   EXPECT_EQ(first, slurp(p2));
   RawMesh again = m;
   if (!c.material) again.material.clear();
-  r.cell_quality = m.cell_quality;
+  r.cell_fields = m.cell_fields;
   write_mesh(p2, r, c.opt);
   std::string p3 = dir.file(std::string("o.") + c.ext);
   write_mesh(p3, again, c.opt);
@@ -432,6 +432,56 @@ const char* kVtuAscii = R"(<?xml version="1.0"?>
 </VTKFile>
 )";
 
+// Binary .msh (gmsh -bin and meshio) and legacy .vtk (gmsh, meshio 4.2 and 5.1, ASCII and
+// binary) of the same two meshes. gmsh's binary files hold its doubles, which its ASCII
+// files print with 16 digits (not always enough to round-trip); meshio wrote what it read
+// from the ASCII .msh. So each group agrees bit for bit, and the groups to 1e-15.
+TEST(ReadBinaryAndLegacy, AgreeWithTheAsciiMsh) {
+  const std::string corpus = std::string(REVMESH_SOURCE_DIR) + "/fuzz/corpus/";
+  for (const std::string s : {"box", "rect"}) {
+    SCOPED_TRACE(s);
+    const RawMesh ascii = read_mesh(corpus + "msh/gmsh_" + s + "_41.msh");
+    ASSERT_EQ(ascii.dim, s == "box" ? 3 : 2);
+    EXPECT_TRUE(ascii.material.empty());
+    const RawMesh binary = read_mesh(corpus + "msh/gmsh_" + s + "_bin41.msh");
+    EXPECT_EQ(binary.cells, ascii.cells);
+    ASSERT_EQ(binary.world.size(), ascii.world.size());
+    for (std::size_t i = 0; i < ascii.world.size(); ++i)
+      EXPECT_NEAR(binary.world[i], ascii.world[i], 1e-15);
+    for (const std::string f : {"msh/gmsh_" + s + "_bin22.msh", "vtk/gmsh_" + s + "_bin.vtk"}) {
+      SCOPED_TRACE(f);
+      expect_same(binary, read_mesh(corpus + f), false);
+    }
+    for (const std::string f :
+         {"vtk/gmsh_" + s + "_ascii.vtk", "msh/meshio_" + s + "_bin41.msh",
+          "msh/meshio_" + s + "_bin22.msh", "vtk/meshio_" + s + "_42_ascii.vtk",
+          "vtk/meshio_" + s + "_42_bin.vtk", "vtk/meshio_" + s + "_51_ascii.vtk",
+          "vtk/meshio_" + s + "_51_bin.vtk"}) {
+      SCOPED_TRACE(f);
+      const RawMesh r = read_mesh(corpus + f);
+      expect_same(ascii, r, false);
+      if (f.find("meshio") == std::string::npos) {
+        EXPECT_TRUE(r.material.empty());
+        continue;
+      }
+      // meshio's files carry material = 0.5 x + 0.25 (0 for z in 2D), computed in doubles.
+      ASSERT_EQ(r.material.size(), r.world.size());
+      for (std::size_t i = 0; i < r.world.size(); ++i)
+        EXPECT_EQ(r.material[i], r.world[i] * 0.5 + 0.25);
+    }
+    // The element names are the files' own: gmsh tags (after the skipped lines and
+    // triangles), 0-based cell indices in .vtk.
+    const RawMesh gm = read_mesh(corpus + "msh/gmsh_" + s + "_bin41.msh");
+    ASSERT_EQ(gm.cell_names.size(), gm.num_cells());
+    EXPECT_GT(gm.cell_names.front(), 1);
+    EXPECT_EQ(gm.cell_names, ascii.cell_names);
+    const RawMesh gv = read_mesh(corpus + "vtk/gmsh_" + s + "_ascii.vtk");
+    EXPECT_GT(gv.cell_names.front(), 0);
+    const RawMesh mv = read_mesh(corpus + "vtk/meshio_" + s + "_51_bin.vtk");
+    EXPECT_EQ(mv.cell_names.front(), 0);
+  }
+}
+
 TEST(ReadVtu, AsciiHandWritten) {
   TmpDir dir;
   RawMesh m = read_mesh(dir.write("a.vtu", kVtuAscii));
@@ -540,6 +590,8 @@ std::string vtu_cells(const std::string& pts, const std::string& conn, const std
 }
 const std::string kVPts = "0 0 0 1 0 0 0 1 0 0 0 1";
 
+const char* kVtkHead = "# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET UNSTRUCTURED_GRID\n";
+
 TEST(Malformed, EveryClassGivesIoErrorNamingFileAndLine) {
   const std::vector<Bad> cases = {
       // gmsh
@@ -555,7 +607,43 @@ TEST(Malformed, EveryClassGivesIoErrorNamingFileAndLine) {
       {"count.msh", msh22("5\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n", kTet), ":10: invalid"},
       {"extra.msh", msh22("4\n1 0 0 0 9\n2 1 0 0\n3 0 1 0\n4 0 0 1\n", kTet), ":6: unexpected"},
       {"few.msh", msh22("4\n1 0 0 0\n2 1 0\n3 0 1 0\n4 0 0 1\n", kTet), ":7: unexpected end of"},
-      {"bin.msh", "$MeshFormat\n4.1 1 8\n\x01\0\0\0\n$EndMeshFormat\n", ":2: binary msh not"},
+      {"bin.msh", std::string("$MeshFormat\n4.1 1 8\n\x02\0\0\0\n$EndMeshFormat\n", 40),
+       ":3: the int after the format line must be 1"},
+      {"bin2.msh",
+       std::string("$MeshFormat\n2.2 1 8\n\x01\0\0\0\n$EndMeshFormat\n$Nodes\n2\n\1", 53),
+       ":6: binary data truncated"},
+      {"bin3.msh", std::string("$MeshFormat\n4.1 1 4\n\x01\0\0\0\n$EndMeshFormat\n", 40),
+       ":2: binary msh needs data-size 8"},
+      {"bin4.msh", std::string("$MeshFormat\n2.2 1 8\n\x01\0\0\0\n$EndMeshFormat\n$Foo\n", 45),
+       ":5: section $Foo has no $EndFoo"},
+      // legacy VTK
+      {"a.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\n",
+       ":4: dataset type 'POLYDATA' is not UNSTRUCTURED_GRID"},
+      {"b.vtk", "# vtk DataFile Version 3.0\nt\nTEXT\n", ":3: expected ASCII or BINARY"},
+      {"c.vtk", "not vtk\n", ":1: not a legacy VTK file"},
+      {"d.vtk", std::string(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 nan 0\n", ":6: NaN"},
+      {"e.vtk",
+       std::string(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 5\n"
+                               "CELL_TYPES 1\n5\n",
+       ": cell 0: vertex id 5 out of range [0, 2]"},
+      {"f.vtk",
+       std::string(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\n"
+                               "CELL_TYPES 1\n9\n",
+       ": cell 0: cell type 9 not supported"},
+      {"g.vtk",
+       std::string(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\n"
+                               "CELL_TYPES 2\n5 5\n",
+       ": CELL_TYPES has 2 entries, CELLS 1"},
+      {"h.vtk", std::string(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0\n",
+       ":7: unexpected end of file"},
+      {"i.vtk", std::string(kVtkHead) + "POINTZ 3 double\n", ":5: unknown keyword 'POINTZ'"},
+      {"j.vtk",
+       "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 3 double\n\1\2",
+       ":6: binary data truncated"},
+      {"k.vtk",
+       std::string(kVtkHead) + "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n9 0 1 2\n"
+                               "CELL_TYPES 1\n5\n",
+       ":8: cell 0 has an invalid vertex count 9"},
       {"v40.msh", "$MeshFormat\n4 0 8\n$EndMeshFormat\n", ":2: msh version 4 not supported"},
       {"quad.msh", msh22(kNodes, "1\n3 3 0 1 2 3 4\n"), ":13: element 3: element type 3 not"},
       {"surf.msh", msh22(kNodes, "1\n1 2 0 1 2 4\n"), ": vertex 3: z = 1: surface meshes in 3D"},
@@ -679,6 +767,14 @@ TEST(Malformed, TruncationsAndGarbageNeverCrash) {
   }
   files.push_back({"g.vtu", kVtuAscii});
   files.push_back({"h.msh", kMsh41});
+  const std::string corpus = std::string(REVMESH_SOURCE_DIR) + "/fuzz/corpus/";
+  for (const char* f :
+       {"msh/gmsh_rect_bin41.msh", "msh/gmsh_rect_bin22.msh", "msh/meshio_rect_bin41.msh",
+        "vtk/gmsh_rect_bin.vtk", "vtk/meshio_rect_51_bin.vtk", "vtk/meshio_rect_42_bin.vtk",
+        "vtk/meshio_rect_42_ascii.vtk"})
+    files.push_back({std::string("c") + std::to_string(files.size()) +
+                         std::string(f).substr(std::string(f).rfind('.')),
+                     slurp(corpus + f)});
   std::size_t errors = 0, reads = 0;
   for (const auto& [name, content] : files) {
     std::string p = dir.file(std::string("t_") + name);
@@ -695,7 +791,7 @@ TEST(Malformed, TruncationsAndGarbageNeverCrash) {
   }
   EXPECT_GT(errors, 100u);
   std::mt19937 rng(3);
-  for (const char* ext : {"vtu", "msh", "mesh", "node"}) {
+  for (const char* ext : {"vtu", "vtk", "msh", "mesh", "node"}) {
     for (int i = 0; i < 50; ++i) {
       std::string junk(1 + rng() % 300, '\0');
       for (char& c : junk) c = static_cast<char>(rng());
@@ -752,7 +848,7 @@ TEST(Write, AtomicAndValidated) {
 TEST(Write, TwoDimensionalVtuHasZeroZ) {
   TmpDir dir;
   RawMesh m = tricky(2);
-  m.cell_quality.assign(m.num_cells(), 0.5);
+  m.cell_fields.push_back({"quality", 1, std::vector<double>(m.num_cells(), 0.5)});
   write_mesh(dir.file("m.vtu"), m, vtu(VtuEncoding::ascii));
   std::string s = slurp(dir.file("m.vtu"));
   EXPECT_NE(s.find("NumberOfComponents=\"3\""), std::string::npos);

@@ -47,7 +47,8 @@ static RawMesh sample(int dim) {
   for (int i = 0; i + dim < n; ++i)
     for (int k = 0; k <= dim; ++k) m.cells.push_back(i + k);
   for (std::size_t i = 0; i < m.world.size(); ++i) m.material.push_back(m.world[i] * 0.5);
-  for (std::size_t c = 0; c < m.num_cells(); ++c) m.cell_quality.push_back(1.0 / (c + 1));
+  m.cell_fields.push_back({"quality", 1, {}});
+  for (std::size_t c = 0; c < m.num_cells(); ++c) m.cell_fields[0].values.push_back(1.0 / (c + 1));
   return m;
 }
 
