@@ -28,8 +28,8 @@ install(FILES "${_revmesh_root}/include/revmesh/oracle.hpp" DESTINATION include/
 install(EXPORT revmeshTargets NAMESPACE revmesh:: DESTINATION ${REVMESH_INSTALL_CMAKEDIR})
 
 # Static libraries carry their PRIVATE dependencies into the link interface
-# ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib (mesh files), nlohmann_json and
-# simdjson (traces). The package must define those targets for its consumers too.
+# ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib (mesh files), nlohmann_json,
+# simdjson and OpenSSL's libcrypto (traces). The package must define those targets for its consumers too.
 get_target_property(_revmesh_type revmesh_predicates TYPE)
 if(_revmesh_type STREQUAL "STATIC_LIBRARY")
   set(REVMESH_STATIC ON)
@@ -46,6 +46,7 @@ if(@REVMESH_STATIC@)
   find_dependency(ZLIB)
   find_dependency(nlohmann_json 3)
   find_dependency(simdjson)
+  find_dependency(OpenSSL COMPONENTS Crypto)
   find_dependency(CGAL)
   find_dependency(PkgConfig)
   if(NOT TARGET PkgConfig::GMP)

@@ -1,6 +1,7 @@
 #include "invariants/checker.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -81,6 +82,19 @@ std::string ids_text(const std::vector<std::int64_t>& ids) {
   std::ostringstream out;
   for (std::size_t i = 0; i < ids.size(); ++i) out << (i ? " " : "") << ids[i];
   return out.str();
+}
+
+// A measure for a message: the nearest double, in its shortest round-trip form (at most
+// 17 significant digits). The exact rational goes into Violation::exact.
+std::string decimal(double x) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
+// An element as messages name it (CheckOptions::element_name).
+std::string element_text(const CheckOptions& opt, EId e) {
+  return opt.element_name ? opt.element_name(e) : std::to_string(e);
 }
 
 template <class Array>
@@ -176,16 +190,17 @@ struct Memos {
   OrientationMemo<D>* of(Space sp) const { return sp == Space::world ? world : material; }
 };
 
-void add_orientation_violation(CheckReport& r, std::size_t cap, Space sp, int o, EId e,
+void add_orientation_violation(CheckReport& r, const CheckOptions& opt, Space sp, int o, EId e,
                                const std::vector<std::int64_t>& verts) {
   Violation v;
   v.invariant = sp == Space::material ? Invariant::I1_material : Invariant::I2_world;
   v.kind = std::string(o < 0 ? "inverted_" : "degenerate_") + space_name(sp);
   v.elements = {e};
   v.vertices = verts;
-  v.message = "element " + std::to_string(e) + " (vertices " + ids_text(verts) + ") is " +
-              (o < 0 ? "inverted" : "degenerate") + " in " + space_name(sp) + " space";
-  r.add(std::move(v), cap);
+  v.message = "element " + element_text(opt, e) +
+              (opt.element_name_shows_vertices ? "" : " (vertices " + ids_text(verts) + ")") +
+              " is " + (o < 0 ? "inverted" : "degenerate") + " in " + space_name(sp) + " space";
+  r.add(std::move(v), opt.max_examples);
 }
 
 }  // namespace
@@ -444,7 +459,11 @@ void report_facet_group(CheckReport& r, const CheckOptions& opt, const Facet<D>&
   v.vertices = to_ids(key);
   v.elements = std::vector<std::int64_t>(es.begin(), es.end());
   v.message = std::string(D == 2 ? "edge " : "triangle ") + ids_text(v.vertices) + " lies in " +
-              std::to_string(es.size()) + " elements: " + ids_text(v.elements);
+              std::to_string(es.size()) + " elements:";
+  for (EId e : es) {
+    v.message += ' ';
+    v.message += element_text(opt, e);
+  }
   r.add(std::move(v), opt.max_examples);
 }
 
@@ -455,7 +474,7 @@ void report_same_side(CheckReport& r, const CheckOptions& opt, const Facet<D>& k
   v.kind = "facet_orientation";
   v.vertices = to_ids(key);
   v.elements = {a, b};
-  v.message = "elements " + std::to_string(a) + " and " + std::to_string(b) +
+  v.message = "elements " + element_text(opt, a) + " and " + element_text(opt, b) +
               " induce the same orientation on their shared facet " + ids_text(v.vertices) +
               " (they fold over each other)";
   r.add(std::move(v), opt.max_examples);
@@ -526,7 +545,8 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
       v.kind = "repeated_vertex";
       v.elements = {e};
       v.vertices = to_ids(s);
-      v.message = "element " + std::to_string(e) + " repeats a vertex: " + ids_text(v.vertices);
+      v.message = "element " + element_text(opt, e) + " repeats a vertex" +
+                  (opt.element_name_shows_vertices ? "" : ": " + ids_text(v.vertices));
       r.add(std::move(v), opt.max_examples);
       ++r.world.degenerate;
       ++r.material.degenerate;
@@ -543,7 +563,7 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
         continue;
       }
       (o < 0 ? counts.negative : counts.degenerate)++;
-      add_orientation_violation(r, opt.max_examples, sp, o, e, to_ids(s));
+      add_orientation_violation(r, opt, sp, o, e, to_ids(s));
     }
   }
   if (!opt.manifold) return r;
@@ -630,14 +650,14 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
                   "repeated_vertex",
                   {e},
                   to_ids(s),
-                  "element " + std::to_string(e) + " repeats a vertex"};
+                  "element " + element_text(opt, e) + " repeats a vertex"};
       r.add(std::move(v), opt.max_examples);
       continue;
     }
     for (Space sp : {Space::world, Space::material}) {
       if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
       const int o = orientation_of(m, s, sp);
-      if (o <= 0) add_orientation_violation(r, opt.max_examples, sp, o, e, to_ids(s));
+      if (o <= 0) add_orientation_violation(r, opt, sp, o, e, to_ids(s));
     }
     if (!opt.manifold) continue;
     // Facets of e: the elements containing each one, from the incidence lists.
@@ -838,12 +858,12 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     const EId e = after_ids[k];
     const Simplex<D>& s = m.element(e);
     const int om = orientation_of(m, s, Space::material);
-    if (om <= 0) add_orientation_violation(r, opt.max_examples, Space::material, om, e, to_ids(s));
+    if (om <= 0) add_orientation_violation(r, opt, Space::material, om, e, to_ids(s));
     const int ow = orientation_of(m, s, Space::world);
     if (ow > 0) continue;
     // A changed (not new) element may stay non-positive only if it was so before.
     if (!is_added[k] && pred::orient<D>(before_corners(s, Space::world).data()) <= 0) continue;
-    add_orientation_violation(r, opt.max_examples, Space::world, ow, e, to_ids(s));
+    add_orientation_violation(r, opt, Space::world, ow, e, to_ids(s));
   }
   // I4: boundary vertices never move.
   for (VId v : fp.moved)
@@ -888,18 +908,27 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     for (const auto& s : survivors) before.add_simplex<D>(before_corners(s, sp).data());
     for (EId e : after_ids) after.add_simplex<D>(m.corners(sp, e).data());
     if (before != after) {
+      // Decimals in the message (the change too: two measures a rounding apart print
+      // alike), the exact rationals beside it.
+      pred::ExactMeasure change = after;
+      change.add(before, -1);
       Violation v{Invariant::I4_domain,
                   std::string("measure_changed_") + space_name(sp),
                   {},
                   {},
                   std::string("the operation changed the exact ") + space_name(sp) +
-                      " measure of its region from " + before.to_string() + " to " +
-                      after.to_string()};
+                      " measure of its region from " + decimal(before.to_double()) + " to " +
+                      decimal(after.to_double()) + " (by " + decimal(change.to_double()) + ")"};
+      v.exact = {{"before", before.to_string()},
+                 {"after", after.to_string()},
+                 {"change", change.to_string()}};
       r.add(std::move(v), opt.max_examples);
     }
   }
   std::vector<const double*> flat_world, flat_material;
+  std::vector<std::vector<std::int64_t>> changed_facets;
   auto leftover_problem = [&](const Facet<D>& key, bool was_before) {
+    changed_facets.push_back(to_ids(key));
     // Such a facet must be on the mesh boundary: no element outside the region holds it.
     const auto holders = m.elements_containing(key.data(), D);
     const std::size_t expected = was_before ? 0 : 1;
@@ -920,12 +949,30 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   };
   for (const auto& [key, parity] : only_before) leftover_problem(key, true);
   for (const auto& [key, parity] : only_after) leftover_problem(key, false);
-  if (!exactly_flat<D>(flat_world) || !exactly_flat<D>(flat_material)) {
+  const bool flat_w = exactly_flat<D>(flat_world), flat_m = exactly_flat<D>(flat_material);
+  if (!flat_w || !flat_m) {
+    auto list = [&](std::size_t from, std::size_t to) {
+      std::string out;
+      for (std::size_t k = from; k < to; ++k)
+        out += std::string(k > from ? ", " : "") + "(" + ids_text(changed_facets[k]) + ")";
+      return out.empty() ? std::string("none") : out;
+    };
+    std::vector<std::int64_t> vertices;
+    for (const auto& f : changed_facets) vertices.insert(vertices.end(), f.begin(), f.end());
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
     Violation v{Invariant::I4_domain,
                 "boundary_changed",
                 {},
-                {},
-                "boundary facets were re-tessellated but not within one exact line / plane"};
+                vertices,
+                std::string("boundary facets ") + list(0, only_before.size()) +
+                    " were replaced by " + list(only_before.size(), changed_facets.size()) +
+                    ", but these facets do not lie on one exact " + (D == 2 ? "line" : "plane") +
+                    " in " +
+                    (!flat_w && !flat_m ? "world and material space"
+                     : !flat_w          ? "world space"
+                                        : "material space")};
+    v.facets = changed_facets;
     r.add(std::move(v), opt.max_examples);
   }
   // The local check, less its orientation verdicts: those were judged above (for world

@@ -7,7 +7,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "predicates/predicates.hpp"
@@ -28,10 +30,16 @@ const char* invariant_name(Invariant i);
 
 struct Violation {
   Invariant invariant;
-  std::string kind;  // e.g. "inverted", "degenerate", "facet_in_3_elements"
-  std::vector<std::int64_t> elements;
+  std::string kind;                    // e.g. "inverted", "degenerate", "facet_in_3_elements"
+  std::vector<std::int64_t> elements;  // element slots
   std::vector<std::int64_t> vertices;
-  std::string message;
+  std::string message;  // decimals only; the exact values are in `exact`
+  // The facets the violation is about, as vertex ids (boundary_changed: the boundary
+  // facets the operation removed, then those it added).
+  std::vector<std::vector<std::int64_t>> facets = {};
+  // Exact quantities behind the message, by name, as rationals "p/q" (measure_changed_*:
+  // "before", "after", "change").
+  std::vector<std::pair<std::string, std::string>> exact = {};
 };
 
 struct OrientationCounts {
@@ -43,6 +51,12 @@ struct CheckOptions {
   bool material = true;           // check I1 (and star injectivity) in material space
   bool manifold = true;           // check I3
   std::size_t max_examples = 20;  // violations kept per kind (all are counted)
+  // How messages name element slot e (default: its number). `revmesh check` names an
+  // element as its file does, replay by its vertices as the trace does; with
+  // element_name_shows_vertices the name already lists the vertices, so messages do not
+  // add them again.
+  std::function<std::string(EId)> element_name = {};
+  bool element_name_shows_vertices = false;
 };
 
 class CheckReport {

@@ -1,6 +1,6 @@
 # Core: mesh with two spaces, quality, mesh files, starting meshes.
 add_library(revmesh_core
-  io.cpp io_vtu.cpp io_msh.cpp io_medit.cpp io_tetgen.cpp
+  io.cpp io_vtu.cpp io_vtk.cpp io_msh.cpp io_medit.cpp io_tetgen.cpp
   quality.cpp generate.cpp print_error.cpp)
 target_include_directories(revmesh_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/revmesh>)
@@ -17,9 +17,10 @@ target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI
 
 # The remesher: journal-driven operations, passes, deformations, the run driver.
 add_library(revmesh_remesh remesher.cpp passes.cpp op_flip.cpp op_contract.cpp op_insert.cpp
-  op_smooth.cpp op3_flip.cpp op3_contract.cpp op3_insert.cpp deform.cpp trace.cpp run.cpp replay.cpp oracle.cpp)
+  op_smooth.cpp op3_flip.cpp op3_contract.cpp op3_insert.cpp deform.cpp trace.cpp run.cpp replay.cpp
+  reports.cpp oracle.cpp)
 target_link_libraries(revmesh_remesh PUBLIC revmesh_invariants revmesh_core PRIVATE nlohmann_json::nlohmann_json
-  simdjson::simdjson)
+  simdjson::simdjson OpenSSL::Crypto)
 # include/revmesh/oracle.hpp, the oracle API, is included as <revmesh/oracle.hpp>.
 target_include_directories(revmesh_remesh PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -72,6 +72,10 @@ int main(int argc, char** argv) {
               "DIR/trace.jsonl)");
   r->add_option("--seed", run.seed, "recorded in summary.json; the passes draw no random numbers");
   r->add_option("--frames", run.frames, "all (default), none, or every K-th step");
+  r->add_option("--format", run.format,
+                "file format of the frames and the final mesh: vtu (default), msh (gmsh 4.1) "
+                "or mesh (Medit; world positions only)")
+      ->check(CLI::IsMember({"vtu", "msh", "mesh"}));
   r->add_option("--out", run.out, "output directory (default out/run)");
   r->add_flag("--quiet", run.quiet, "no progress lines");
   r->add_flag("--retry-rejected", run.retry_rejected,

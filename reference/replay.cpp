@@ -17,6 +17,7 @@
 #include "reference/convert.hpp"
 #include "reference/footprint.hpp"
 #include "reference/io.hpp"
+#include "reference/trace.hpp"
 
 namespace revmesh {
 
@@ -25,8 +26,15 @@ namespace {
 // ---- reading ------------------------------------------------------------------------
 
 struct Unreadable : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit Unreadable(const std::string& what, std::string h = "")
+      : std::runtime_error(what), hint(std::move(h)) {}
+  std::string hint;  // a likely cause (ReplayLine::hint)
 };
+
+// The hint for ids that look 1-based.
+const char* kZeroBased =
+    "vertex ids are 0-based, in the mesh file's order (a file's 1-based numbers start at 0 "
+    "here): is the trace 1-based?";
 
 template <int D>
 struct VertexEntry {
@@ -62,12 +70,15 @@ VId read_id(Element j, const std::string& where) {
 }
 
 // D finite numbers. (JSON has no NaN or infinity; an overflowing literal like 1e999 is
-// refused by the parser already.)
+// refused by the parser already.) A 2D point may carry a third coordinate, as meshio and
+// gmsh store 2D meshes, if it is exactly 0.
 template <int D>
 Point<D> read_point(Element j, const std::string& where) {
   simdjson::dom::array a;
-  if (j.get_array().get(a) != simdjson::SUCCESS || a.size() != static_cast<std::size_t>(D))
-    throw Unreadable(where + ": expected an array of " + std::to_string(D) + " numbers");
+  const bool array = j.get_array().get(a) == simdjson::SUCCESS;
+  if (!array || (a.size() != static_cast<std::size_t>(D) && !(D == 2 && a.size() == 3)))
+    throw Unreadable(where + ": expected an array of " + std::to_string(D) + " numbers" +
+                     (D == 2 ? " (or 3 with z exactly 0)" : ""));
   Point<D> p;
   int k = 0;
   for (Element x : a) {
@@ -75,6 +86,12 @@ Point<D> read_point(Element j, const std::string& where) {
     if (!x.is_number() || x.get_double().get(d) != simdjson::SUCCESS)
       throw Unreadable(where + ": coordinates must be numbers");
     if (!std::isfinite(d)) throw Unreadable(where + ": coordinate is not finite");
+    if (k == D) {
+      if (d != 0)
+        throw Unreadable(where + ": z = " + io::format_double(d) +
+                         ": a 2D trace's third coordinate must be exactly 0");
+      break;
+    }
     p[k++] = d;
   }
   return p;
@@ -137,6 +154,64 @@ std::vector<VertexEntry<D>> read_vertices(simdjson::dom::object obj, const char*
   return out;
 }
 
+// The header line (docs/trace-format.md): {"revmesh_trace":1,"start":{...}}.
+struct Header {
+  long long vertices = -1, elements = -1;  // -1: not given
+  std::string sha256;                      // "" : not given
+};
+
+// The header if `text` is one (an object with the key "revmesh_trace"), else nothing.
+std::optional<Header> read_header(const std::string& text) {
+  thread_local simdjson::dom::parser parser;
+  Element j, version, start;
+  simdjson::dom::object obj;
+  if (parser.parse(text).get(j) != simdjson::SUCCESS ||
+      j.get_object().get(obj) != simdjson::SUCCESS ||
+      obj.at_key("revmesh_trace").get(version) != simdjson::SUCCESS)
+    return std::nullopt;
+  std::int64_t v = 0;
+  if (version.get_int64().get(v) != simdjson::SUCCESS || v != 1)
+    throw Unreadable("\"revmesh_trace\": this trace format version is not supported (1 is)");
+  Header h;
+  if (obj.at_key("start").get(start) != simdjson::SUCCESS) return h;
+  simdjson::dom::object so;
+  if (start.get_object().get(so) != simdjson::SUCCESS)
+    throw Unreadable("\"start\" must be an object");
+  for (const char* key : {"vertices", "elements"}) {
+    Element x;
+    if (so.at_key(key).get(x) != simdjson::SUCCESS) continue;
+    std::int64_t n = 0;
+    if (x.get_int64().get(n) != simdjson::SUCCESS || n < 0)
+      throw Unreadable(std::string("\"start\".\"") + key + "\" must be a count");
+    (std::string(key) == "vertices" ? h.vertices : h.elements) = n;
+  }
+  Element x;
+  if (so.at_key("sha256").get(x) == simdjson::SUCCESS) {
+    std::string_view hex;
+    if (x.get_string().get(hex) != simdjson::SUCCESS || hex.size() != 64 ||
+        hex.find_first_not_of("0123456789abcdef") != std::string_view::npos)
+      throw Unreadable("\"start\".\"sha256\" must be 64 lower-case hex digits");
+    h.sha256 = std::string(hex);
+  }
+  return h;
+}
+
+// "" if the mesh is the header's start, else why not.
+template <int D>
+std::string start_mismatch(const Header& h, const Mesh<D>& m) {
+  const TraceStart s = trace_start(m);
+  const bool counts =
+      (h.vertices < 0 || h.vertices == s.vertices) && (h.elements < 0 || h.elements == s.elements);
+  if (counts && (h.sha256.empty() || h.sha256 == s.sha256)) return "";
+  auto n = [](long long x) { return x < 0 ? std::string("?") : std::to_string(x); };
+  return "this trace was written for another mesh: its header's start has " + n(h.vertices) +
+         " vertices and " + n(h.elements) + " elements (sha256 " +
+         (h.sha256.empty() ? "not given" : h.sha256.substr(0, 16) + "...") +
+         "), the mesh given has " + std::to_string(s.vertices) + " and " +
+         std::to_string(s.elements) + " (sha256 " + s.sha256.substr(0, 16) + "...)" +
+         (counts ? ": same counts, other coordinates or elements" : "");
+}
+
 template <int D>
 TraceLine<D> read_line(const std::string& text) {
   thread_local simdjson::dom::parser parser;
@@ -146,6 +221,8 @@ TraceLine<D> read_line(const std::string& text) {
   simdjson::dom::object obj;
   if (j.get_object().get(obj) != simdjson::SUCCESS)
     throw Unreadable("a trace line is a JSON object");
+  if (Element h; obj.at_key("revmesh_trace").get(h) == simdjson::SUCCESS)
+    throw Unreadable("a header line (\"revmesh_trace\") may only be the first line of a trace");
   std::string_view op;
   Element op_value;
   if (obj.at_key("op").get(op_value) != simdjson::SUCCESS ||
@@ -237,6 +314,15 @@ ReplayLine trace_failure(const std::string& kind, std::vector<std::int64_t> vert
   return r;
 }
 
+// The same, about one element of the trace (named by its vertices).
+template <int D>
+ReplayLine element_failure(const std::string& kind, const Simplex<D>& s,
+                           const std::string& message) {
+  ReplayLine r = trace_failure(kind, ids_of<D>(s), message);
+  r.element_vertices = {ids_of<D>(s)};
+  return r;
+}
+
 // Ids beyond the mesh are unreadable: they cannot name anything (SPEC section 7).
 template <int D>
 void check_ranges(const Mesh<D>& m, const TraceLine<D>& t) {
@@ -244,14 +330,17 @@ void check_ranges(const Mesh<D>& m, const TraceLine<D>& t) {
   auto in_range = [&](VId v, const char* what) {
     if (v >= slots)
       throw Unreadable(std::string(what) + " names vertex " + std::to_string(v) +
-                       ", but there are " + std::to_string(slots) + " vertex slots");
+                           ", but there are " + std::to_string(slots) + " vertex slots (0 to " +
+                           std::to_string(slots - 1) + ")",
+                       v == slots ? kZeroBased : "");
   };
   for (const auto& s : t.remove)
     for (VId v : s) in_range(v, "\"remove\"");
   for (const auto& nv : t.new_vertices) {
     if (nv.id > slots)
       throw Unreadable("new vertex id " + std::to_string(nv.id) +
-                       " skips ids: the next free id is " + std::to_string(slots));
+                           " skips ids: the next free id is " + std::to_string(slots),
+                       nv.id == slots + 1 ? kZeroBased : "");
     slots = std::max(slots, nv.id + 1);
   }
   for (const auto& s : t.add)
@@ -265,21 +354,28 @@ std::optional<ReplayLine> check_removed(const Mesh<D>& m, const TraceLine<D>& t)
   std::set<Simplex<D>> seen;
   for (const auto& s : t.remove) {
     if (has_repeated_vertex<D>(s))
-      return trace_failure("repeated_vertex", ids_of<D>(s),
-                           "removed element " + ids_text(s) + " repeats a vertex");
+      return element_failure<D>("repeated_vertex", s,
+                                "removed element " + ids_text(s) + " repeats a vertex");
     auto key = s;
     std::sort(key.begin(), key.end());
     if (!seen.insert(key).second)
-      return trace_failure("duplicate_element", ids_of<D>(s),
-                           "element " + ids_text(s) + " is removed twice");
+      return element_failure<D>("duplicate_element", s,
+                                "element " + ids_text(s) + " is removed twice");
     const EId e = m.find_element(s);
-    if (e == kNone)
-      return trace_failure("no_such_element", ids_of<D>(s),
-                           "removed element " + ids_text(s) + " is not in the mesh");
+    if (e == kNone) {
+      ReplayLine r = element_failure<D>("no_such_element", s,
+                                        "removed element " + ids_text(s) + " is not in the mesh");
+      // Off by one: the element with every id one less exists.
+      auto lower = s;
+      for (VId& v : lower) --v;
+      if (*std::min_element(lower.begin(), lower.end()) >= 0 && m.find_element(lower) != kNone)
+        r.hint = std::string(kZeroBased) + " " + ids_text(lower) + " is in the mesh";
+      return r;
+    }
     if (permutation_parity<D>(s, m.element(e)) != 0) {
-      ReplayLine r = trace_failure("wrong_orientation", ids_of<D>(s),
-                                   "removed element " + ids_text(s) + " is stored as " +
-                                       ids_text(m.element(e)) + ", the opposite orientation");
+      ReplayLine r = element_failure<D>("wrong_orientation", s,
+                                        "removed element " + ids_text(s) + " is stored as " +
+                                            ids_text(m.element(e)) + ", the opposite orientation");
       r.elements = {e};
       return r;
     }
@@ -322,8 +418,8 @@ std::optional<ReplayLine> apply_line(Mesh<D>& m, const TraceLine<D>& t, bool def
   }
   for (const auto& s : t.add) {
     if (has_repeated_vertex<D>(s))
-      return trace_failure("repeated_vertex", ids_of<D>(s),
-                           "added element " + ids_text(s) + " repeats a vertex");
+      return element_failure<D>("repeated_vertex", s,
+                                "added element " + ids_text(s) + " repeats a vertex");
     for (VId v : s)
       if (!m.vertex_alive(v))
         return trace_failure("dead_vertex", ids_of<D>(s),
@@ -479,15 +575,30 @@ const std::vector<std::string>& known_ops() {
   return ops;
 }
 
-ReplayLine from_violation(const Violation& v) {
+// A checker violation as a verdict; elements are also named by their vertices, as the
+// trace names them.
+template <int D>
+ReplayLine from_violation(const Violation& v, const Mesh<D>& m) {
   ReplayLine r;
   r.ok = false;
   r.invariant = invariant_name(v.invariant);
   r.kind = v.kind;
   r.elements = v.elements;
+  for (auto e : v.elements)
+    if (m.element_alive(static_cast<EId>(e)))
+      r.element_vertices.push_back(ids_of<D>(m.element(static_cast<EId>(e))));
   r.vertices = v.vertices;
+  r.facets = v.facets;
+  r.exact = v.exact;
   r.message = v.message;
   return r;
+}
+
+// Messages name an element by its vertices, as the trace does.
+template <int D>
+void name_by_vertices(CheckOptions& copt, const Mesh<D>& m) {
+  copt.element_name = [&m](EId e) { return ids_text(m.element(e)); };
+  copt.element_name_shows_vertices = true;
 }
 
 // Judges an applied line; returns the failure or an ok result.
@@ -501,9 +612,10 @@ ReplayLine judge_line(const Mesh<D>& m, const TraceLine<D>& t, std::size_t mark,
   if (t.op != "deform") {
     CheckOptions copt;
     copt.max_examples = opt.max_examples;
+    name_by_vertices(copt, m);
     const CheckReport rep = check_operation(m, footprint_since(m, mark), copt);
     if (!rep.ok()) {
-      ReplayLine r = from_violation(rep.violations.front());
+      ReplayLine r = from_violation(rep.violations.front(), m);
       for (const auto& v : rep.violations)
         r.all.push_back(std::string(invariant_name(v.invariant)) + " " + v.kind + ": " + v.message);
       return r;
@@ -540,6 +652,7 @@ ReplayLine replay_line(Mesh<D>& m, const std::string& text, std::size_t line,
     r.invariant = "unreadable";
     r.kind = "unreadable";
     r.message = e.what();
+    r.hint = e.hint;
     return verdict(r, t.op);
   }
   const bool deform = t.op == "deform";
@@ -577,27 +690,65 @@ ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt,
                     const ReplayObserver<D>& observe) {
   ReplayReport rep;
   rep.dimension = D;
+  std::string text;
+  auto next_line = [&] {
+    while (std::getline(trace, text)) {
+      ++rep.lines_read;
+      if (!text.empty() && text.back() == '\r') text.pop_back();
+      if (text.find_first_not_of(" \t") != std::string::npos) return true;  // not blank
+    }
+    return false;
+  };
+  auto fail = [&](ReplayLine r) {
+    r.ok = false;
+    rep.results.push_back(std::move(r));
+    rep.first_failure = rep.results.size() - 1;
+    return rep;
+  };
+  // The first non-blank line may be the header, which names the start mesh: judged
+  // before anything else, since replaying against the wrong mesh explains nothing.
+  bool pending = next_line();
+  if (pending) {
+    try {
+      if (const std::optional<Header> h = read_header(text)) {
+        rep.has_header = true;
+        rep.header_vertices = h->vertices;
+        rep.header_elements = h->elements;
+        rep.header_sha256 = h->sha256;
+        pending = false;
+        if (const std::string why = start_mismatch(*h, m); !why.empty()) {
+          rep.wrong_start = true;
+          ReplayLine r = trace_failure("wrong_start_mesh", {}, why);
+          r.line = rep.lines_read;
+          r.hint = "replay the trace against the mesh it was written for";
+          return fail(r);
+        }
+      }
+    } catch (const Unreadable& e) {
+      ReplayLine r;
+      r.line = rep.lines_read;
+      r.invariant = r.kind = "unreadable";
+      r.message = e.what();
+      return fail(r);
+    }
+  }
   if (opt.check_start) {
     CheckOptions copt;
     copt.world = false;  // a start deformed in world space is fine; material must be valid
     copt.max_examples = opt.max_examples;
+    copt.element_name = opt.start_element_name;
     const CheckReport start = check_mesh(m, copt);
     if (!start.ok()) {
       rep.start_invalid = true;
-      ReplayLine r = from_violation(start.violations.front());
+      ReplayLine r = from_violation(start.violations.front(), m);
       r.message = "the starting mesh is invalid: " + r.message;
-      rep.results.push_back(r);
-      rep.first_failure = 0;
-      return rep;
+      return fail(r);
     }
   }
   const Mesh<D> start = m;
   const std::size_t start_mark = m.mark();
-  std::string text;
-  while (std::getline(trace, text)) {
-    ++rep.lines_read;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    if (text.find_first_not_of(" \t") == std::string::npos) continue;  // blank line
+  while (pending || next_line()) {
+    pending = false;
     rep.results.push_back(replay_line(m, text, rep.lines_read, opt, observe));
     if (!rep.results.back().ok) {
       rep.first_failure = rep.results.size() - 1;
@@ -627,6 +778,40 @@ ReplayReport unreadable_file(const std::string& message) {
 }
 }  // namespace
 
+template <int D>
+ReplayReport replay_raw_dim(const io::RawMesh& raw, std::istream& trace, ReplayOptions opt,
+                            ReplayFinal* final) {
+  Mesh<D> m = to_mesh<D>(raw);
+  if (!opt.start_element_name)
+    opt.start_element_name = [&raw](EId e) { return io::cell_name(raw, e); };
+  ReplayReport rep = replay(m, trace, opt);
+  if (final) {
+    final->dim = D;
+    final->world.assign(static_cast<std::size_t>(m.vertex_slots()) * D, std::nan(""));
+    final->material = final->world;
+    final->alive.assign(m.vertex_slots(), 0);
+    final->cells.clear();
+    for (VId v = 0; v < m.vertex_slots(); ++v) {
+      if (!m.vertex_alive(v)) continue;
+      final->alive[v] = 1;
+      for (int k = 0; k < D; ++k) {
+        final->world[v * D + k] = m.world(v)[k];
+        final->material[v * D + k] = m.material(v)[k];
+      }
+    }
+    for (EId e = 0; e < m.element_slots(); ++e)
+      if (m.element_alive(e))
+        final->cells.insert(final->cells.end(), m.element(e).begin(), m.element(e).end());
+  }
+  return rep;
+}
+
+ReplayReport replay_raw(const io::RawMesh& raw, std::istream& trace, const ReplayOptions& opt,
+                        ReplayFinal* final) {
+  return raw.dim == 2 ? replay_raw_dim<2>(raw, trace, opt, final)
+                      : replay_raw_dim<3>(raw, trace, opt, final);
+}
+
 ReplayReport replay_files(const std::string& mesh_path, const std::string& trace_path,
                           const ReplayOptions& opt) {
   io::RawMesh raw;
@@ -637,12 +822,7 @@ ReplayReport replay_files(const std::string& mesh_path, const std::string& trace
   }
   std::ifstream trace(trace_path, std::ios::binary);
   if (!trace) return unreadable_file(trace_path + ": cannot open the trace");
-  if (raw.dim == 2) {
-    Mesh<2> m = to_mesh<2>(raw);
-    return replay(m, trace, opt);
-  }
-  Mesh<3> m = to_mesh<3>(raw);
-  return replay(m, trace, opt);
+  return replay_raw(raw, trace, opt);
 }
 
 template ReplayReport replay<2>(Mesh<2>&, std::istream&, const ReplayOptions&);

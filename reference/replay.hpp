@@ -19,8 +19,10 @@
 #include <istream>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "reference/io.hpp"
 #include "reference/mesh.hpp"
 
 namespace revmesh {
@@ -35,9 +37,14 @@ struct ReplayLine {
   // Success with a note: "" and kind "unknown_op".
   std::string invariant;
   std::string kind;  // e.g. "no_such_element", "wrong_orientation", "region_boundary_changed"
-  std::vector<std::int64_t> elements;  // element ids of the mesh, where relevant
-  std::vector<std::int64_t> vertices;  // vertex ids of the trace, where relevant
+  std::vector<std::int64_t> elements;  // element slots of the mesh, where relevant
+  // The same elements as the trace names them: by their vertex ids, as stored.
+  std::vector<std::vector<std::int64_t>> element_vertices;
+  std::vector<std::int64_t> vertices;             // vertex ids of the trace, where relevant
+  std::vector<std::vector<std::int64_t>> facets;  // facets named, e.g. by boundary_changed
+  std::vector<std::pair<std::string, std::string>> exact;  // exact values (Violation::exact)
   std::string message;
+  std::string hint;  // a likely cause, e.g. 1-based ids ("" if none)
   // Every violation found on a failing line, as "I4 kind: message" (the first is the
   // headline above).
   std::vector<std::string> all;
@@ -47,6 +54,8 @@ struct ReplayOptions {
   bool reverse = false;          // undo every line at the end and compare with the start
   std::size_t max_examples = 5;  // violations kept per kind by the checker
   bool check_start = true;       // check the starting mesh (I1, I3) before the first line
+  // How the start check names elements (CheckOptions::element_name): as the mesh file does.
+  std::function<std::string(EId)> start_element_name = {};
 };
 
 struct ReplayReport {
@@ -60,14 +69,21 @@ struct ReplayReport {
   std::string restore_difference;  // first difference if not restored
   // A failure of the starting mesh itself (line 0): invalid before any line.
   bool start_invalid = false;
+  // The trace's header line names another start mesh (kind wrong_start_mesh).
+  bool wrong_start = false;
+  // The header line, if the trace has one (its start as written; empty sha256 if absent).
+  bool has_header = false;
+  long long header_vertices = -1, header_elements = -1;
+  std::string header_sha256;
 
   bool ok() const { return !first_failure && !start_invalid && (!reversed || restored); }
   bool unreadable() const {
     return first_failure && results[*first_failure].invariant == "unreadable";
   }
   const ReplayLine* failure() const { return first_failure ? &results[*first_failure] : nullptr; }
-  // 0 all valid (and restored with reverse), 1 a line failed or no restore, 2 unreadable.
-  int exit_code() const { return unreadable() ? 2 : ok() ? 0 : 1; }
+  // 0 all valid (and restored with reverse), 1 a line failed or no restore, 2 unreadable
+  // input or a trace written for another mesh.
+  int exit_code() const { return unreadable() || wrong_start ? 2 : ok() ? 0 : 1; }
 };
 
 // Replays trace against m (which it changes: after the call m is the mesh after the
@@ -86,6 +102,22 @@ using ReplayObserver =
 template <int D>
 ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt,
                     const ReplayObserver<D>& observe);
+
+// The mesh after replay, by vertex slot (the trace's ids): world and material
+// coordinates (NaN for dead slots), which slots are alive, and the alive elements in
+// slot order.
+struct ReplayFinal {
+  int dim = 0;
+  std::vector<double> world, material;
+  std::vector<std::uint8_t> alive;
+  std::vector<std::int64_t> cells;
+};
+
+// Replays against a mesh read from a file (or given as arrays). The start check names
+// elements as the file does (io::cell_name), unless opt says otherwise; `final`, if
+// given, receives the mesh at the end.
+ReplayReport replay_raw(const io::RawMesh& raw, std::istream& trace, const ReplayOptions& opt,
+                        ReplayFinal* final = nullptr);
 
 // Reads the mesh (any format io::read_mesh knows) and the trace file and replays.
 // Unreadable files become an unreadable failure at line 0 (exit 2), never an exception.

@@ -102,6 +102,7 @@ class Driver {
   bool check_step(int k, std::size_t remesh_begin, bool& injective);
   void stats_row(int k, const char* phase, const QualitySummary& st, std::int64_t applied,
                  std::int64_t rejected, double seconds);
+  io::RawMesh frame_mesh() const;
   void write_frame(int k);
   void write_outputs(const RunOutcome& out, double wall);
   bool frame_wanted(int k) const;
@@ -249,14 +250,38 @@ bool Driver<D>::frame_wanted(int k) const {
   return k % every == 0 || k == o_.steps;
 }
 
+// A frame: world positions, with point data `material`, `vertex_id` (the vertex's id in
+// the trace: frames number their vertices densely, the trace by slot) and `displacement`
+// (world - material: ParaView's Warp By Vector with scale -1 shows the rest shape), and
+// cell data named for what it holds (`quality` or `dirichlet_energy`, and `goodness`,
+// the order both share: q or -E).
+template <int D>
+io::RawMesh Driver<D>::frame_mesh() const {
+  io::RawMesh raw = to_raw(m_, true);
+  io::RawMesh::Field id{"vertex_id", 1, {}, true}, disp{"displacement", 3, {}};
+  for (VId v = 0; v < m_.vertex_slots(); ++v) {
+    if (!m_.vertex_alive(v)) continue;
+    id.values.push_back(v);
+    for (int k = 0; k < 3; ++k)
+      disp.values.push_back(k < D ? m_.world(v)[k] - m_.material(v)[k] : 0);
+  }
+  io::RawMesh::Field value{measure_.is_energy() ? "dirichlet_energy" : "quality", 1, {}},
+      goodness{"goodness", 1, {}};
+  for (EId e = 0; e < m_.element_slots(); ++e)
+    if (m_.element_alive(e)) {
+      value.values.push_back(measure_.value(m_, e));
+      goodness.values.push_back(measure_.goodness_of(value.values.back()));
+    }
+  raw.point_fields = {std::move(id), std::move(disp)};
+  raw.cell_fields = {std::move(value), std::move(goodness)};
+  return raw;
+}
+
 template <int D>
 void Driver<D>::write_frame(int k) {
-  io::RawMesh raw = to_raw(m_, true);
-  for (EId e = 0; e < m_.element_slots(); ++e)
-    if (m_.element_alive(e)) raw.cell_quality.push_back(measure_.value(m_, e));
   char name[64];
-  std::snprintf(name, sizeof name, "frames/step_%05d.vtu", k);
-  io::write_mesh(o_.out + "/" + name, raw);
+  std::snprintf(name, sizeof name, "frames/step_%05d.%s", k, o_.format.c_str());
+  io::write_mesh(o_.out + "/" + name, frame_mesh());
   frames_.emplace_back(k, name);
 }
 
@@ -272,6 +297,8 @@ RunOutcome Driver<D>::run() {
     return out;
   }
   std::filesystem::create_directories(o_.out + "/frames");
+  // The trace starts with the header that names its start mesh (docs/trace-format.md).
+  if (!o_.trace.empty()) trace_ << trace_header(trace_start(input_)) << "\n";
   material_measure_ = total_measure(m_, Space::material);
   stats_ << "step,phase,worst,mean,elements,vertices,inverted,ops_applied,ops_rejected,seconds\n";
   initial_ = summarize(m_, measure_);
@@ -313,16 +340,11 @@ RunOutcome Driver<D>::run() {
     }
   }
   final_ = summarize(m_, measure_);
-  {
-    io::RawMesh raw = to_raw(m_, true);
-    for (EId e = 0; e < m_.element_slots(); ++e)
-      if (m_.element_alive(e)) raw.cell_quality.push_back(measure_.value(m_, e));
-    io::write_mesh(o_.out + "/final.vtu", raw);
-  }
+  io::write_mesh(o_.out + "/final." + o_.format, frame_mesh());
   if (o_.undo && out.exit_code != kExitBug) {
     m_.undo_to(0);
     out.restored = m_.identical(input_);
-    io::write_mesh(o_.out + "/restored.vtu", to_raw(m_, true));
+    io::write_mesh(o_.out + "/restored." + o_.format, to_raw(m_, true));
     if (o_.no_control_mesh)
       std::cerr << "revmesh: warning: without the control mesh revmesh cannot guarantee "
                    "restoration (material space was not kept valid); the journal undo "
@@ -355,7 +377,8 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   for (const auto& [k, name] : frames_)
     pvd << "    <DataSet timestep=\"" << k << "\" part=\"0\" file=\"" << name << "\"/>\n";
   pvd << "  </Collection>\n</VTKFile>\n";
-  io::write_file_atomic(o_.out + "/run.pvd", pvd.str());
+  // A ParaView collection of .vtu frames (other formats have none).
+  if (o_.format == "vtu") io::write_file_atomic(o_.out + "/run.pvd", pvd.str());
 
   nlohmann::ordered_json j;
   j["input"] = o_.mesh;
@@ -439,6 +462,10 @@ RunOutcome run_driver(const RunOptions& in) {
 int cmd_run(RunOptions o) {
   if (o.steps < 1) {
     print_error("--steps must be at least 1");
+    return kExitUsage;
+  }
+  if (o.format != "vtu" && o.format != "msh" && o.format != "mesh") {
+    print_error("--format takes vtu, msh or mesh");
     return kExitUsage;
   }
   if (o.frames != "all" && o.frames != "none") {

@@ -28,6 +28,7 @@ struct RunOptions {
   bool view = false;  // then DIR/view.html of the run's trace (cli.cpp, reference/view.hpp)
   std::uint64_t seed = 0;
   std::string frames = "all";  // all | none | K
+  std::string format = "vtu";  // vtu | msh | mesh: the frames' and final mesh's file format
   std::string out = "out/run";
   bool quiet = false;
   bool retry_rejected = false;          // RemeshConfig::remember_rejections off

@@ -267,7 +267,9 @@ TEST(Replay2D, UnreadableLinesNameTheLine) {
       R"({"op":"flip","remove":[[0,1,4],[0,4]],"add":[[0,1,3],[1,4,3]]})",      // short
       R"({"op":"smoothing","remove":[],"add":[],"moved":[{"id":4,"world":[1e999,0]}]})",
       R"({"op":"smoothing","remove":[],"add":[],"moved":[{"id":4,"world":[NaN,0]}]})",
-      R"({"op":"smoothing","remove":[],"add":[],"moved":[{"id":4,"world":[1,0,0]}]})",
+      R"({"op":"smoothing","remove":[],"add":[],"moved":[{"id":4,"world":[1,0,0.5]}]})",
+      R"({"op":"smoothing","remove":[],"add":[],"moved":[{"id":4,"world":[1,0,0,0]}]})",
+      R"({"revmesh_trace":1})",  // a header, but not on the first line
       R"({"op":7,"remove":[],"add":[]})",
       R"(["flip"])",
   };
