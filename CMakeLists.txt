@@ -45,6 +45,7 @@ add_subdirectory(reference)
 add_subdirectory(invariants)
 add_subdirectory(viewer)
 include(cmake/install.cmake)
+add_subdirectory(python)
 
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

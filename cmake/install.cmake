@@ -14,7 +14,7 @@ include(CMakePackageConfigHelpers)
 set(_revmesh_root "${CMAKE_CURRENT_LIST_DIR}/..")
 set(REVMESH_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/revmesh")
 
-install(TARGETS revmesh_predicates revmesh_core revmesh_invariants revmesh_remesh
+install(TARGETS revmesh_predicates revmesh_core revmesh_invariants revmesh_remesh revmesh_generators
   EXPORT revmeshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -12,7 +12,7 @@
 //   tiny        jitter by multiples of 2^-50: near-degenerate for plain doubles
 //   anisotropic one axis scaled by 1e-3 or 1e3: very flat / needle-like elements
 //   delaunay    (one case in five) the Delaunay mesh of the unit square / cube corners
-//               and random points on a 1/16 lattice (CGAL, fuzz/delaunay.cpp)
+//               and random points on a 1/16 lattice (CGAL, reference/delaunay.cpp)
 // Jitter bound: a grid element has edge vectors of length <= sqrt(D) and |det| >= 1; a
 // jitter of 1/16 per coordinate changes each edge vector by at most 2·sqrt(D)/16, which
 // keeps the determinant positive in 2D and 3D (checked anyway: a generated mesh that is
@@ -25,12 +25,12 @@
 #include <sstream>
 #include <string>
 
-#include "fuzz/delaunay.hpp"
+#include "reference/delaunay.hpp"
 #include "reference/convert.hpp"
 #include "reference/generate.hpp"
 #include "reference/mesh.hpp"
 
-namespace revmesh::fuzz {
+namespace revmesh {
 
 enum class Style { dyadic, coarse, tiny, anisotropic, delaunay };
 
@@ -189,4 +189,4 @@ void random_world_motion(Mesh<D>& m, double max_amplitude) {
   }
 }
 
-}  // namespace revmesh::fuzz
+}  // namespace revmesh

@@ -1,11 +1,8 @@
 # RapidCheck properties (label `property`: fixed seed, a few hundred cases each in the
 # default run; label `slow`: the long campaign behind scripts/test.sh --fuzz).
 
-  add_library(revmesh_delaunay STATIC ${CMAKE_CURRENT_LIST_DIR}/delaunay.cpp)
-  target_include_directories(revmesh_delaunay PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(revmesh_delaunay PRIVATE CGAL::CGAL revmesh_predicates)
   add_executable(fuzz_properties ${CMAKE_CURRENT_LIST_DIR}/properties.cpp)
-  target_link_libraries(fuzz_properties PRIVATE revmesh_remesh revmesh_delaunay GTest::gtest_main rapidcheck
+  target_link_libraries(fuzz_properties PRIVATE revmesh_remesh revmesh_generators GTest::gtest_main rapidcheck
     PkgConfig::GMP)
   target_include_directories(fuzz_properties PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(fuzz_properties PRIVATE REVMESH_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -26,3 +26,10 @@ target_include_directories(revmesh_remesh PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(revmesh_remesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(revmesh PRIVATE revmesh_remesh)
+
+# Random valid meshes for property tests (mesh_generators.hpp): the Python module's
+# generate() and strategies, and the RapidCheck instances of <revmesh/rapidcheck.hpp>. Its
+# own library because CGAL's triangulations are costly to compile.
+add_library(revmesh_generators mesh_generators.cpp delaunay.cpp)
+target_link_libraries(revmesh_generators PUBLIC revmesh_invariants revmesh_core PRIVATE CGAL::CGAL)
+set_target_properties(revmesh_generators PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,10 +1,11 @@
-// Delaunay meshes of point sets (CGAL), for the property generators only.
+// Delaunay meshes of point sets (CGAL), for the mesh generators (mesh_generators.hpp) and
+// the property tests.
 #pragma once
 
 #include <array>
 #include <vector>
 
-namespace revmesh::fuzz {
+namespace revmesh {
 
 // Triangles (2D) / tetrahedra (3D) of the Delaunay triangulation of the points, as
 // indices into `points`, positively oriented. Empty if the points are (nearly) all on
@@ -12,4 +13,4 @@ namespace revmesh::fuzz {
 std::vector<std::array<int, 3>> delaunay_2d(const std::vector<std::array<double, 2>>& points);
 std::vector<std::array<int, 4>> delaunay_3d(const std::vector<std::array<double, 3>>& points);
 
-}  // namespace revmesh::fuzz
+}  // namespace revmesh

@@ -1,7 +1,7 @@
 // The third CGAL translation unit (besides predicates/): Delaunay triangulations for the
-// property-test generators. Kept out of the libraries so builds of revmesh itself do not
-// pay for CGAL's triangulation headers.
-#include "fuzz/delaunay.hpp"
+// mesh generators (library revmesh_generators, kept apart so that the remesher's own
+// libraries do not pay for CGAL's triangulation headers).
+#include "reference/delaunay.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -11,7 +11,7 @@
 
 #include "predicates/predicates.hpp"
 
-namespace revmesh::fuzz {
+namespace revmesh {
 
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -55,4 +55,4 @@ std::vector<std::array<int, 4>> delaunay_3d(const std::vector<std::array<double,
   return out;
 }
 
-}  // namespace revmesh::fuzz
+}  // namespace revmesh
