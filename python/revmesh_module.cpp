@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <limits>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -73,8 +74,8 @@ io::RawMesh raw_of(const py::array& points, const py::array& cells, const py::ob
   }
   const auto c = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(cells);
   const std::int64_t* ids = c.data();
-  std::int64_t lo = 0, hi = -1;
-  for (py::ssize_t i = 0; i < c.size(); ++i) lo = std::min(lo, ids[i]), hi = std::max(hi, ids[i]);
+  std::int64_t lo = std::numeric_limits<std::int64_t>::max();
+  for (py::ssize_t i = 0; i < c.size(); ++i) lo = std::min(lo, ids[i]);
   for (py::ssize_t i = 0; i < c.size(); ++i) {
     const std::int64_t v = ids[i];
     if (v < 0 || v >= static_cast<std::int64_t>(nv)) {

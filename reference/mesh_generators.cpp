@@ -183,6 +183,21 @@ io::RawMesh generate_mesh_from(const std::string& kind, int dim, const std::vect
       all.insert(all.end(), points.begin() + i, points.begin() + i + dim);
     }
   }
+  if (kind == "cospherical") {
+    // Picks that all lie in one line / plane through the centre span nothing: add the
+    // lattice points in order (with antipodes) until they do.
+    const std::vector<double> sphere = sphere_points(dim);
+    const std::size_t count = sphere.size() / dim;
+    for (std::size_t k = 0;; ++k) {
+      try {
+        return checked(delaunay_mesh(dim, all), kind);
+      } catch (const std::invalid_argument&) {
+        if (k == count) throw;
+      }
+      for (std::size_t j : {k, count - 1 - k})
+        all.insert(all.end(), sphere.begin() + j * dim, sphere.begin() + (j + 1) * dim);
+    }
+  }
   return checked(delaunay_mesh(dim, all), kind);
 }
 
