@@ -7,8 +7,8 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -52,8 +52,8 @@ io::RawMesh raw_of(const py::array& points, const py::array& cells, const py::ob
           throw py::value_error(std::string(name) + "[" + std::to_string(i) + "] is not finite");
         if (static_cast<int>(k) == dim) {
           if (x != 0)
-            throw py::value_error(std::string(name) + "[" + std::to_string(i) + "]: z = " +
-                                  io::format_double(x) +
+            throw py::value_error(std::string(name) + "[" + std::to_string(i) +
+                                  "]: z = " + io::format_double(x) +
                                   ": a triangle mesh's third coordinate must be exactly 0 "
                                   "(surface meshes in 3D are not supported)");
           continue;
@@ -72,7 +72,8 @@ io::RawMesh raw_of(const py::array& points, const py::array& cells, const py::ob
     if (raw.material.size() != raw.world.size())
       throw py::value_error("rest must have as many points as points");
   }
-  const auto c = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(cells);
+  const auto c =
+      py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(cells);
   const std::int64_t* ids = c.data();
   std::int64_t lo = std::numeric_limits<std::int64_t>::max();
   for (py::ssize_t i = 0; i < c.size(); ++i) lo = std::min(lo, ids[i]);
@@ -120,7 +121,8 @@ std::string check(const py::array& points, const py::array& cells, const py::obj
 }
 
 py::tuple replay_arrays(const py::array& points, const py::array& cells, const py::object& rest,
-                 const std::string& trace_text, const std::string& trace_name, bool reverse) {
+                        const std::string& trace_text, const std::string& trace_name,
+                        bool reverse) {
   const io::RawMesh raw = raw_of(points, cells, rest);
   ReplayOptions opt;
   opt.reverse = reverse;
@@ -180,27 +182,48 @@ int run_options(const py::dict& kw) {
     const std::string k = py::str(key);
     if (value.is_none()) continue;
     auto str = [&] { return py::str(value).cast<std::string>(); };
-    if (k == "mesh") o.mesh = str();
-    else if (k == "deform") o.deform = str();
-    else if (k == "amount") o.amount = value.cast<double>();
-    else if (k == "steps") o.steps = value.cast<int>();
-    else if (k == "move") o.move = str();
-    else if (k == "metric") o.metric = str();
-    else if (k == "dirichlet_reference") o.dirichlet_reference = str();
-    else if (k == "tet_harmonic") o.tet_harmonic = str();
-    else if (k == "threshold") o.threshold = value.cast<double>();
-    else if (k == "iterations") o.iterations = value.cast<int>();
-    else if (k == "verify") o.verify = str();
-    else if (k == "no_control_mesh") o.no_control_mesh = value.cast<bool>();
-    else if (k == "undo") o.undo = value.cast<bool>();
-    else if (k == "trace") o.trace = str();
-    else if (k == "seed") o.seed = value.cast<std::uint64_t>();
-    else if (k == "frames") o.frames = str();
-    else if (k == "format") o.format = str();
-    else if (k == "out") o.out = str();
-    else if (k == "retry_rejected") o.retry_rejected = value.cast<bool>();
-    else if (k == "quiet") o.quiet = value.cast<bool>();
-    else throw py::type_error("run() got an unexpected keyword argument '" + k + "'");
+    if (k == "mesh")
+      o.mesh = str();
+    else if (k == "deform")
+      o.deform = str();
+    else if (k == "amount")
+      o.amount = value.cast<double>();
+    else if (k == "steps")
+      o.steps = value.cast<int>();
+    else if (k == "move")
+      o.move = str();
+    else if (k == "metric")
+      o.metric = str();
+    else if (k == "dirichlet_reference")
+      o.dirichlet_reference = str();
+    else if (k == "tet_harmonic")
+      o.tet_harmonic = str();
+    else if (k == "threshold")
+      o.threshold = value.cast<double>();
+    else if (k == "iterations")
+      o.iterations = value.cast<int>();
+    else if (k == "verify")
+      o.verify = str();
+    else if (k == "no_control_mesh")
+      o.no_control_mesh = value.cast<bool>();
+    else if (k == "undo")
+      o.undo = value.cast<bool>();
+    else if (k == "trace")
+      o.trace = str();
+    else if (k == "seed")
+      o.seed = value.cast<std::uint64_t>();
+    else if (k == "frames")
+      o.frames = str();
+    else if (k == "format")
+      o.format = str();
+    else if (k == "out")
+      o.out = str();
+    else if (k == "retry_rejected")
+      o.retry_rejected = value.cast<bool>();
+    else if (k == "quiet")
+      o.quiet = value.cast<bool>();
+    else
+      throw py::type_error("run() got an unexpected keyword argument '" + k + "'");
   }
   std::ostringstream errors;
   int code = 0;
@@ -227,7 +250,7 @@ int run_options(const py::dict& kw) {
 }
 
 py::tuple generate_arrays(const std::string& kind, int dim, int n, std::uint64_t seed, double eps,
-                   int lattice) {
+                          int lattice) {
   gen::MeshSpec s{kind, dim, n, seed, eps, lattice};
   try {
     return mesh_tuple(gen::generate_mesh(s));
@@ -268,8 +291,8 @@ PYBIND11_MODULE(_revmesh, m) {
   m.def("trace_start", &trace_start_of, py::arg("points"), py::arg("cells"), py::arg("rest"));
   m.def("read_mesh", &read_mesh_file, py::arg("path"));
   m.def("run", &run_options, py::arg("options"));
-  m.def("generate", &generate_arrays, py::arg("kind"), py::arg("dim"), py::arg("n"), py::arg("seed"),
-        py::arg("eps"), py::arg("lattice"));
+  m.def("generate", &generate_arrays, py::arg("kind"), py::arg("dim"), py::arg("n"),
+        py::arg("seed"), py::arg("eps"), py::arg("lattice"));
   m.def("generate_from", &generate_from, py::arg("kind"), py::arg("dim"), py::arg("points"),
         py::arg("eps"));
   m.def("delaunay", &delaunay, py::arg("points"));

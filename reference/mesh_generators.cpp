@@ -52,7 +52,9 @@ std::vector<double> lattice_sphere(int dim, int r2) {
 
 // The circle x^2 + y^2 = 1105 (32 lattice points) and the sphere x^2 + y^2 + z^2 = 81
 // (102 lattice points): many integer points exactly on one circle / sphere.
-std::vector<double> sphere_points(int dim) { return lattice_sphere(dim, dim == 2 ? 1105 : 81); }
+std::vector<double> sphere_points(int dim) {
+  return lattice_sphere(dim, dim == 2 ? 1105 : 81);
+}
 
 // The fixed points of a configuration: the corners (except for cospherical) and the
 // near-degenerate points.
@@ -107,7 +109,8 @@ void check_eps(double eps) {
 
 // A generated mesh must be valid: anything else is a bug here.
 io::RawMesh checked(io::RawMesh raw, const std::string& kind) {
-  const bool ok = raw.dim == 2 ? check_mesh(to_mesh<2>(raw)).ok() : check_mesh(to_mesh<3>(raw)).ok();
+  const bool ok =
+      raw.dim == 2 ? check_mesh(to_mesh<2>(raw)).ok() : check_mesh(to_mesh<3>(raw)).ok();
   if (!ok) throw std::logic_error("revmesh generated an invalid '" + kind + "' mesh (a bug)");
   return raw;
 }
@@ -115,8 +118,8 @@ io::RawMesh checked(io::RawMesh raw, const std::string& kind) {
 }  // namespace
 
 const std::vector<std::string>& mesh_kinds() {
-  static const std::vector<std::string> kinds = {"grid", "delaunay", "snapped",    "cospherical",
-                                                 "sliver", "cap",    "needle"};
+  static const std::vector<std::string> kinds = {"grid",   "delaunay", "snapped", "cospherical",
+                                                 "sliver", "cap",      "needle"};
   return kinds;
 }
 
@@ -177,8 +180,8 @@ io::RawMesh generate_mesh_from(const std::string& kind, int dim, const std::vect
     for (std::size_t i = 0; i < points.size(); i += dim) {
       // A point inside the sliver's circumsphere (radius ~1/4 about the centre) would
       // make it non-Delaunay: such points are left out.
-      if (kind == "sliver" && std::hypot(points[i] - 0.5, points[i + 1] - 0.5, points[i + 2] - 0.5) <
-                                  0.3)
+      if (kind == "sliver" &&
+          std::hypot(points[i] - 0.5, points[i + 1] - 0.5, points[i + 2] - 0.5) < 0.3)
         continue;
       all.insert(all.end(), points.begin() + i, points.begin() + i + dim);
     }

@@ -48,8 +48,8 @@ io::RawMesh generate_mesh(const MeshSpec& spec);
 // The same configurations with the extra points given instead of drawn (`points`: dim
 // coordinates each, in the unit square / cube; for "cospherical" one value per point,
 // the index, modulo their number, of a lattice point on the circle / sphere in
-// lexicographic order, which comes with its antipode). Hypothesis and RapidCheck draw these, so that shrinking removes
-// and simplifies points. Not for "grid".
+// lexicographic order, which comes with its antipode). Hypothesis and RapidCheck draw these, so
+// that shrinking removes and simplifies points. Not for "grid".
 io::RawMesh generate_mesh_from(const std::string& kind, int dim, const std::vector<double>& points,
                                double eps = 0x1p-20);
 

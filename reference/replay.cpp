@@ -699,10 +699,12 @@ ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt,
     }
     return false;
   };
+  // A failure before any line was applied: with reverse, the start is trivially back.
   auto fail = [&](ReplayLine r) {
     r.ok = false;
     rep.results.push_back(std::move(r));
     rep.first_failure = rep.results.size() - 1;
+    rep.reversed = rep.restored = opt.reverse;
     return rep;
   };
   // The first non-blank line may be the header, which names the start mesh: judged

@@ -20,6 +20,7 @@
 #include "reference/io.hpp"
 #include "reference/replay.hpp"
 #include "reference/run.hpp"
+#include "reference/trace.hpp"
 #include "revmesh/oracle.hpp"
 
 using namespace revmesh;
@@ -469,6 +470,165 @@ TEST(ReplayCli, ExitCodesAndMessages) {
       revmesh_cli("replay " + mesh + (dir / "bad.jsonl").string() + " --json", dir / "o.txt", text),
       1);
   EXPECT_NE(text.find("\"kind\": \"measure_changed_world\""), std::string::npos) << text;
+}
+
+// ---- headers, 2D z, verdicts ----------------------------------------------------------
+
+TEST(ReplayHeader, TiesATraceToItsStartMesh) {
+  const Mesh<2> m = two_squares();
+  const std::string header = trace_header(trace_start(m));
+  EXPECT_EQ(header.rfind(R"({"revmesh_trace":1,"start":{"vertices":6,"elements":4,"sha256":")", 0),
+            0u)
+      << header;
+  ReplayReport r = replay_text(m, header + "\n" + kFlipSequence);
+  EXPECT_TRUE(r.ok()) << headline(r);
+  EXPECT_TRUE(r.has_header);
+  EXPECT_EQ(r.results.size(), 3u);  // the header is not an operation
+  // Another mesh: one vertex moved, same counts.
+  Mesh<2> other = two_squares();
+  other.set_world(5, {2, 1.5});
+  other.set_material(5, {2, 1.5});
+  other.clear_journal();
+  std::istringstream in(header + "\n" + kFlipSequence);
+  Mesh<2> o = other;
+  r = replay(o, in, {});
+  EXPECT_EQ(headline(r), "1 trace wrong_start_mesh");
+  EXPECT_EQ(r.exit_code(), 2);
+  EXPECT_NE(r.failure()->message.find("same counts"), std::string::npos) << r.failure()->message;
+  // Counts only, and a wrong count.
+  EXPECT_TRUE(replay_text(m, "\n{\"revmesh_trace\":1,\"start\":{\"vertices\":6}}\n").ok());
+  r = replay_text(m, "{\"revmesh_trace\":1,\"start\":{\"elements\":5}}\n");
+  EXPECT_EQ(headline(r), "1 trace wrong_start_mesh");
+  // A header of another version, a malformed one, one after the first line.
+  for (const char* bad :
+       {R"({"revmesh_trace":2})", R"({"revmesh_trace":1,"start":{"sha256":"xyz"}})",
+        R"({"revmesh_trace":1,"start":[]})"})
+    EXPECT_EQ(headline(replay_text(m, std::string(bad) + "\n")), "1 unreadable unreadable") << bad;
+  EXPECT_EQ(headline(replay_text(m, std::string(kFlipSequence) + header + "\n")),
+            "4 unreadable unreadable");
+}
+
+TEST(ReplayVerdicts, TwoDimensionalZMustBeExactlyZero) {
+  const char* ok =
+      R"({"op":"deform","moved":[{"id":5,"world":[2.5,1.25,0],"material":[2,1,-0.0]}]})";
+  EXPECT_TRUE(replay_text(two_squares(), std::string(ok) + "\n").ok());
+  const ReplayReport r =
+      replay_text(two_squares(), R"({"op":"deform","moved":[{"id":5,"world":[2.5,1.25,1e-300]}]})"
+                                 "\n");
+  ASSERT_EQ(headline(r), "1 unreadable unreadable");
+  EXPECT_NE(
+      r.failure()->message.find("z = 1e-300: a 2D trace's third coordinate must be exactly 0"),
+      std::string::npos)
+      << r.failure()->message;
+}
+
+TEST(ReplayVerdicts, DecimalsInMessagesExactValuesBeside) {
+  const ReplayReport r = replay_text(
+      two_squares(), R"({"op":"contraction","remove":[[0,1,4],[0,4,3]],"add":[[1,4,3]]})"
+                     "\n");
+  ASSERT_EQ(headline(r), "1 I4 measure_changed_world");
+  const ReplayLine& f = *r.failure();
+  EXPECT_NE(f.message.find("from 1 to 0.5 (by -0.5)"), std::string::npos) << f.message;
+  EXPECT_EQ(f.message.find('/'), std::string::npos) << f.message;
+  const std::vector<std::pair<std::string, std::string>> exact = {
+      {"before", "1/1"}, {"after", "1/2"}, {"change", "-1/2"}};
+  EXPECT_EQ(f.exact, exact);
+  // boundary_changed names the facets it is about.
+  bool named = false;
+  for (const auto& a : f.all)
+    named =
+        named || a.find("boundary_changed: boundary facets (0 1), (0 3) were replaced by (1 3)") !=
+                     std::string::npos;
+  EXPECT_TRUE(named);
+}
+
+TEST(ReplayVerdicts, ElementsNamedByTheirVerticesAndOneBasedHints) {
+  // A flip into a non-convex quad: the inverted triangle is named (1 4 3), not by a slot.
+  Mesh<2> m = fixtures::make<2>({{0, 0}, {1, 0}, {2, 0}, {0, 1}, {0.3, 0.3}, {2, 1}},
+                                {{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}});
+  ReplayReport r = replay_text(
+      m, std::string(kFlipSequence).substr(0, std::string(kFlipSequence).find('\n') + 1));
+  ASSERT_TRUE(r.failure());
+  EXPECT_NE(r.failure()->message.find("element (1 4 3) is inverted"), std::string::npos)
+      << r.failure()->message;
+  ASSERT_EQ(r.failure()->element_vertices.size(), 1u);
+  EXPECT_EQ(r.failure()->element_vertices[0], (std::vector<std::int64_t>{1, 4, 3}));
+  // 1-based: an element of a grid named with every id one too high, where that names no
+  // element.
+  RectOptions ro;
+  ro.h = 0.5;
+  const Mesh<2> grid = to_mesh<2>(generate_rect(ro));
+  bool hinted = false;
+  for (EId e = 0; e < grid.element_slots() && !hinted; ++e) {
+    Simplex<2> up = grid.element(e);
+    for (VId& v : up) ++v;
+    if (*std::max_element(up.begin(), up.end()) >= grid.vertex_slots() ||
+        grid.find_element(up) != kNone)
+      continue;
+    r = replay_text(grid, R"({"op":"flip","remove":[[)" + std::to_string(up[0]) + "," +
+                              std::to_string(up[1]) + "," + std::to_string(up[2]) +
+                              R"(]],"add":[]})"
+                              "\n");
+    ASSERT_EQ(headline(r), "1 trace no_such_element");
+    EXPECT_NE(r.failure()->hint.find("0-based"), std::string::npos);
+    const auto& s = grid.element(e);
+    const std::string named = "(" + std::to_string(s[0]) + " " + std::to_string(s[1]) + " " +
+                              std::to_string(s[2]) + ") is in the mesh";
+    EXPECT_NE(r.failure()->hint.find(named), std::string::npos) << r.failure()->hint;
+    hinted = true;
+  }
+  EXPECT_TRUE(hinted);
+  r = replay_text(two_squares(), R"({"op":"smoothing","moved":[{"id":6,"world":[0,0]}]})"
+                                 "\n");
+  ASSERT_EQ(headline(r), "1 unreadable unreadable");
+  EXPECT_NE(r.failure()->hint.find("0-based"), std::string::npos);
+  // Not off by one: no hint.
+  r = replay_text(two_squares(), R"({"op":"flip","remove":[[0,2,3]],"add":[]})"
+                                 "\n");
+  ASSERT_EQ(headline(r), "1 trace no_such_element");
+  EXPECT_EQ(r.failure()->hint, "");
+}
+
+TEST(ReplayCli, JsonErrorObjectsAndTheFirstViolationFirst) {
+  const fs::path dir = scratch("cli_json");
+  std::string text;
+  // Unreadable mesh: check --json and replay --json still print JSON, with an error object.
+  write(dir / "bad.msh", "$MeshFormat\n9 0 8\n");
+  EXPECT_EQ(revmesh_cli("check --json " + (dir / "bad.msh").string() + " 2>/dev/null",
+                        dir / "o.txt", text),
+            2);
+  EXPECT_EQ(text.rfind("{", 0), 0u) << text;
+  EXPECT_NE(text.find("\"error\": {"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"exit_code\": 2"), std::string::npos) << text;
+  write(dir / "t.jsonl", "{\"op\":\n");
+  EXPECT_EQ(revmesh_cli("replay --json --mesh " + (dir / "bad.msh").string() + " --trace " +
+                            (dir / "t.jsonl").string(),
+                        dir / "o.txt", text),
+            2);
+  EXPECT_NE(text.find("\"error\": {"), std::string::npos) << text;
+  // check names elements as the file does (gmsh tags) and prints the first violation first.
+  write(dir / "m.msh",
+        "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n"
+        "$EndNodes\n$Elements\n3\n7 1 0 1 2\n20 2 0 1 2 3\n21 2 0 1 4 3\n$EndElements\n");
+  EXPECT_EQ(revmesh_cli("check " + (dir / "m.msh").string(), dir / "o.txt", text), 1);
+  EXPECT_EQ(text.rfind((dir / "m.msh").string() + ": INVALID: I2 inverted_world: element 21 (", 0),
+            0u)
+      << text;
+  EXPECT_EQ(revmesh_cli("check --json " + (dir / "m.msh").string(), dir / "o.txt", text), 1);
+  EXPECT_NE(text.find("\"elements\": [\n        21\n      ]"), std::string::npos) << text;
+  // replay's first failure comes before its notes.
+  write(dir / "sq.vtu", "");
+  io::write_mesh((dir / "sq.vtu").string(), to_raw(two_squares(), true));
+  write(dir / "n.jsonl", R"({"op":"wiggle","remove":[],"add":[]})"
+                         "\n"
+                         R"({"op":"contraction","remove":[[0,1,4],[0,4,3]],"add":[[1,4,3]]})"
+                         "\n");
+  EXPECT_EQ(revmesh_cli("replay --mesh " + (dir / "sq.vtu").string() + " --trace " +
+                            (dir / "n.jsonl").string(),
+                        dir / "o.txt", text),
+            1);
+  EXPECT_EQ(text.rfind((dir / "n.jsonl").string() + ":2: I4 measure_changed_world", 0), 0u) << text;
+  EXPECT_NE(text.find(":1: note: unknown_op"), std::string::npos) << text;
 }
 
 // ---- the oracle API -----------------------------------------------------------------
