@@ -24,7 +24,8 @@ foreach(_dir reference predicates invariants)
   install(DIRECTORY "${_revmesh_root}/${_dir}/" DESTINATION include/revmesh/${_dir}
     FILES_MATCHING PATTERN "*.hpp")
 endforeach()
-install(FILES "${_revmesh_root}/include/revmesh/oracle.hpp" DESTINATION include/revmesh)
+install(FILES "${_revmesh_root}/include/revmesh/oracle.hpp"
+  "${_revmesh_root}/include/revmesh/rapidcheck.hpp" DESTINATION include/revmesh)
 install(EXPORT revmeshTargets NAMESPACE revmesh:: DESTINATION ${REVMESH_INSTALL_CMAKEDIR})
 
 # Static libraries carry their PRIVATE dependencies into the link interface
@@ -38,7 +39,9 @@ else()
 endif()
 file(WRITE "${PROJECT_BINARY_DIR}/revmeshConfig.cmake.in" [=[
 # revmesh CMake package: find_package(revmesh) defines revmesh::revmesh_predicates,
-# revmesh::revmesh_core, revmesh::revmesh_invariants and revmesh::revmesh_remesh.
+# revmesh::revmesh_core, revmesh::revmesh_invariants, revmesh::revmesh_remesh and
+# revmesh::revmesh_generators (random valid meshes; <revmesh/rapidcheck.hpp> needs
+# RapidCheck besides).
 @PACKAGE_INIT@
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.3 NO_MODULE)

@@ -25,12 +25,12 @@
 #include <sstream>
 #include <string>
 
-#include "reference/delaunay.hpp"
 #include "reference/convert.hpp"
+#include "reference/delaunay.hpp"
 #include "reference/generate.hpp"
 #include "reference/mesh.hpp"
 
-namespace revmesh {
+namespace revmesh::fuzz {
 
 enum class Style { dyadic, coarse, tiny, anisotropic, delaunay };
 
@@ -189,4 +189,4 @@ void random_world_motion(Mesh<D>& m, double max_amplitude) {
   }
 }
 
-}  // namespace revmesh
+}  // namespace revmesh::fuzz

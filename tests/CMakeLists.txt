@@ -24,6 +24,12 @@ revmesh_test(test_checker unit invariants/test_checker.cpp)
 revmesh_test(test_ops2d unit reference/test_ops2d.cpp)
 revmesh_test(test_ops3d unit reference/test_ops3d.cpp)
 revmesh_test(test_run unit reference/test_run.cpp)
+# The mesh generators and <revmesh/rapidcheck.hpp> (a RapidCheck property, fixed seed).
+add_executable(test_generators reference/test_generators.cpp)
+target_link_libraries(test_generators PRIVATE revmesh_generators GTest::gtest_main rapidcheck)
+target_include_directories(test_generators PRIVATE ${PROJECT_SOURCE_DIR}/include)
+gtest_discover_tests(test_generators PROPERTIES LABELS property DISCOVERY_TIMEOUT 60
+  ENVIRONMENT "RC_PARAMS=seed=20261216 max_success=300 verbose_progress=0")
 
 # Mesh-file interop with meshio, gmsh and tetgen (scripts/interop_io.sh, helper tools/io_tool).
 add_executable(revmesh_io_tool tools/io_tool.cpp)

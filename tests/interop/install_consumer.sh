@@ -34,6 +34,17 @@ case "$found" in
 esac
 cmake --build "$tmp/build" -j1 > "$tmp/build.log" 2>&1 || { cat "$tmp/build.log"; exit 1; }
 "$tmp/build/revmesh_consumer" "$tmp/work"
+# The RapidCheck generators (docs/examples/consumer/property.cpp).
+RC_PARAMS="seed=1 max_success=50 verbose_progress=0" "$tmp/build/revmesh_consumer_property"
+# The installed Python module imports from the prefix alone and checks a mesh.
+pydir=$(find "$tmp/prefix" -type d -name revmesh -path '*dist-packages*' | head -n 1)
+[ -n "$pydir" ] || { echo "install_consumer: no Python package installed" >&2; exit 1; }
+(cd "$tmp" && PYTHONPATH=$(dirname "$pydir") /usr/bin/python3 -c "
+import revmesh
+assert revmesh.__file__.startswith('$tmp/prefix'), revmesh.__file__
+p, c = revmesh.generate('sliver', 3, 5)
+assert revmesh.check(p, c)['valid']
+print('install_consumer: python ok')")
 # The installed command works too.
 "$tmp/prefix/bin/revmesh" replay --mesh "$tmp/work/square.mesh" --trace "$tmp/work/flips.jsonl" --reverse
 echo "install_consumer: ok"

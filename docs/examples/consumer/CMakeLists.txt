@@ -9,3 +9,11 @@ find_package(revmesh 0.1 REQUIRED)
 
 add_executable(revmesh_consumer main.cpp)
 target_link_libraries(revmesh_consumer PRIVATE revmesh::revmesh_remesh)
+
+# RapidCheck generators of valid meshes (<revmesh/rapidcheck.hpp>), if RapidCheck is there.
+find_package(rapidcheck QUIET)
+if(rapidcheck_FOUND)
+  add_executable(revmesh_consumer_property property.cpp)
+  target_link_libraries(revmesh_consumer_property PRIVATE revmesh::revmesh_remesh
+    revmesh::revmesh_generators rapidcheck)
+endif()
