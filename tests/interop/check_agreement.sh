@@ -28,7 +28,8 @@ ko() { echo "FAIL $1: $2"; failed=$((failed + 1)); }
 
 # compare NAME REV_JSON IND_JSON [EXPECT...]: counts of both checkers must agree; each
 # EXPECT is KIND:elements=ID or KIND:vertices=ID (revmesh must report a KIND violation whose
-# element/vertex list holds ID and whose message names ID), or orient=P,N,D (the exact
+# element/vertex list holds ID and whose message names ID; elements are named as the file
+# names them: gmsh tags, 1-based Medit numbers), or orient=P,N,D (the exact
 # orientation counts, known analytically). Prints a summary, exits 1 on disagreement.
 compare() {
   $PY - "$@" <<'PYEOF'
@@ -100,7 +101,8 @@ check() {
 }
 
 # unreadable NAME FILE [PATTERN]: revmesh must exit 2 with a one-line stderr message naming
-# FILE (and matching the extended regex PATTERN); the independent checker must exit 2 too.
+# FILE (and matching the extended regex PATTERN) and print the JSON error object; the
+# independent checker must exit 2 too.
 unreadable() {
   local name=$1 file=$2 pattern=${3:-} rc irc lines
   "$REVMESH" check --json "$file" >"$name.rev.json" 2>"$name.rev.err"
@@ -114,8 +116,12 @@ unreadable() {
     ko "$name" "expected one stderr line naming $file, got $lines: $(head -c 300 "$name.rev.err")"
   elif [ -n "$pattern" ] && ! grep -qE "$pattern" "$name.rev.err"; then
     ko "$name" "message does not match /$pattern/: $(cat "$name.rev.err")"
-  elif [ -s "$name.rev.json" ]; then
-    ko "$name" "exit 2 but wrote to stdout: $(head -c 200 "$name.rev.json")"
+  elif ! $PY -c "
+import json, sys
+j = json.load(open(sys.argv[1]))
+sys.exit(not (j['exit_code'] == 2 and j['valid'] is False and j['error']['kind'] == 'unreadable'
+              and sys.argv[2] in j['error']['message']))" "$name.rev.json" "$file"; then
+    ko "$name" "exit 2 without the JSON error object on stdout: $(head -c 200 "$name.rev.json")"
   else
     ok "$name" "exit 2: $(cat "$name.rev.err")"
   fi
@@ -134,8 +140,11 @@ for g in rect disk lshape; do
 done
 # The same rectangle bounded by a clockwise curve loop: gmsh writes clockwise triangles.
 sed 's/Curve Loop(1) = {1, 2, 3, 4};/Curve Loop(1) = {-4, -3, -2, -1};/' "$HERE/rect.geo" >rect_cw.geo
-gmsh -2 -clmax 0.2 -format msh22 rect_cw.geo -o gmsh_rect_cw.msh >gmsh_rect_cw.log 2>&1 &&
-  check gmsh_rect_cw gmsh_rect_cw.msh 1 inverted_world:elements=0
+# revmesh names the first inverted triangle by its gmsh tag (after the boundary lines).
+if gmsh -2 -clmax 0.2 -format msh22 rect_cw.geo -o gmsh_rect_cw.msh >gmsh_rect_cw.log 2>&1; then
+  tag=$(awk '/^\$Elements/ {on = 1; getline; next} on && $2 == 2 {print $1; exit}' gmsh_rect_cw.msh)
+  check gmsh_rect_cw gmsh_rect_cw.msh 1 "inverted_world:elements=$tag"
+fi
 for g in box sphere cylinder; do
   for fmt in msh22 msh41; do
     gmsh -3 -clmax 0.15 -format $fmt "$HERE/$g.geo" -o "gmsh_${g}_$fmt.msh" >"gmsh_${g}_$fmt.log" 2>&1 ||
@@ -323,17 +332,17 @@ for d in 2 3; do
   fi
 done
 # 256 disjoint triangles/tets: 120 positive (j > i), 120 negative, 16 degenerate (i == j).
-check near2d near2d.msh 1 orient=120,120,16 inverted_world:elements=16 degenerate_world:elements=0
-check near3d near3d.mesh 1 orient=120,120,16 inverted_world:elements=16 degenerate_world:elements=0
-check inverted2d inverted2d.msh 1 orient=31,1,0 inverted_world:elements=7
-check inverted3d inverted3d.mesh 1 orient=47,1,0 inverted_world:elements=13
-check facet3_2d facet3_2d.msh 1 facet_in_3_elements:elements=2
-check facet3_3d facet3_3d.msh 1 facet_in_3_elements:elements=2
+check near2d near2d.msh 1 orient=120,120,16 inverted_world:elements=17 degenerate_world:elements=1
+check near3d near3d.mesh 1 orient=120,120,16 inverted_world:elements=17 degenerate_world:elements=1
+check inverted2d inverted2d.msh 1 orient=31,1,0 inverted_world:elements=8
+check inverted3d inverted3d.mesh 1 orient=47,1,0 inverted_world:elements=14
+check facet3_2d facet3_2d.msh 1 facet_in_3_elements:elements=3
+check facet3_3d facet3_3d.msh 1 facet_in_3_elements:elements=3
 check edge_only edge_only.mesh 1 orient=2,0,0 boundary_not_closed:vertices=0 boundary_not_closed:vertices=1 \
   star_not_connected:vertices=0
 check vertex_only vertex_only.msh 1 orient=2,0,0 boundary_not_closed:vertices=0 star_not_connected:vertices=0
-check repeated2d repeated2d.msh 1 orient=17,0,1 repeated_vertex:elements=5
-check repeated3d repeated3d.mesh 1 orient=6,0,1 repeated_vertex:elements=6
+check repeated2d repeated2d.msh 1 orient=17,0,1 repeated_vertex:elements=6
+check repeated3d repeated3d.mesh 1 orient=6,0,1 repeated_vertex:elements=7
 # The messages must name the line (node 5 is on line 10 / 9) or the element (tag 4, the
 # 4th element of the file; 0-based id 3).
 unreadable nan2d nan2d.msh 'nan2d\.msh:10:'

@@ -3,6 +3,7 @@
 // page, and `revmesh view` / `run --view` on the command line. The page itself is tested
 // in a browser (tests/viewer/browser_test.mjs, label `browser`).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -61,7 +62,9 @@ nlohmann::json page_data(const std::string& html) {
 }
 
 int revmesh_cli(const std::string& args, std::string& text) {
-  const fs::path out = fs::path(REVMESH_BINARY_DIR) / "test_view" / "cli.txt";
+  // One file per process: ctest runs the tests of this file in parallel.
+  const fs::path out = fs::path(REVMESH_BINARY_DIR) / "test_view" /
+                       ("cli." + std::to_string(static_cast<long>(::getpid())) + ".txt");
   const std::string cmd = std::string(REVMESH_BINARY_DIR) + "/reference/revmesh " + args + " > " +
                           out.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
