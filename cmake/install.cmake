@@ -14,7 +14,7 @@ include(CMakePackageConfigHelpers)
 set(_revmesh_root "${CMAKE_CURRENT_LIST_DIR}/..")
 set(REVMESH_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/revmesh")
 
-install(TARGETS revmesh_predicates revmesh_core revmesh_invariants revmesh_remesh
+install(TARGETS revmesh_predicates revmesh_core revmesh_invariants revmesh_remesh revmesh_generators
   EXPORT revmeshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -24,12 +24,13 @@ foreach(_dir reference predicates invariants)
   install(DIRECTORY "${_revmesh_root}/${_dir}/" DESTINATION include/revmesh/${_dir}
     FILES_MATCHING PATTERN "*.hpp")
 endforeach()
-install(FILES "${_revmesh_root}/include/revmesh/oracle.hpp" DESTINATION include/revmesh)
+install(FILES "${_revmesh_root}/include/revmesh/oracle.hpp"
+  "${_revmesh_root}/include/revmesh/rapidcheck.hpp" DESTINATION include/revmesh)
 install(EXPORT revmeshTargets NAMESPACE revmesh:: DESTINATION ${REVMESH_INSTALL_CMAKEDIR})
 
 # Static libraries carry their PRIVATE dependencies into the link interface
-# ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib (mesh files), nlohmann_json and
-# simdjson (traces). The package must define those targets for its consumers too.
+# ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib (mesh files), nlohmann_json,
+# simdjson and OpenSSL's libcrypto (traces). The package must define those targets for its consumers too.
 get_target_property(_revmesh_type revmesh_predicates TYPE)
 if(_revmesh_type STREQUAL "STATIC_LIBRARY")
   set(REVMESH_STATIC ON)
@@ -38,7 +39,9 @@ else()
 endif()
 file(WRITE "${PROJECT_BINARY_DIR}/revmeshConfig.cmake.in" [=[
 # revmesh CMake package: find_package(revmesh) defines revmesh::revmesh_predicates,
-# revmesh::revmesh_core, revmesh::revmesh_invariants and revmesh::revmesh_remesh.
+# revmesh::revmesh_core, revmesh::revmesh_invariants, revmesh::revmesh_remesh and
+# revmesh::revmesh_generators (random valid meshes; <revmesh/rapidcheck.hpp> needs
+# RapidCheck besides).
 @PACKAGE_INIT@
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.3 NO_MODULE)
@@ -46,6 +49,7 @@ if(@REVMESH_STATIC@)
   find_dependency(ZLIB)
   find_dependency(nlohmann_json 3)
   find_dependency(simdjson)
+  find_dependency(OpenSSL COMPONENTS Crypto)
   find_dependency(CGAL)
   find_dependency(PkgConfig)
   if(NOT TARGET PkgConfig::GMP)

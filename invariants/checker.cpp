@@ -1,6 +1,7 @@
 #include "invariants/checker.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -81,6 +82,19 @@ std::string ids_text(const std::vector<std::int64_t>& ids) {
   std::ostringstream out;
   for (std::size_t i = 0; i < ids.size(); ++i) out << (i ? " " : "") << ids[i];
   return out.str();
+}
+
+// A measure for a message: the nearest double, in its shortest round-trip form (at most
+// 17 significant digits). The exact rational goes into Violation::exact.
+std::string decimal(double x) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
+// An element as messages name it (CheckOptions::element_name).
+std::string element_text(const CheckOptions& opt, EId e) {
+  return opt.element_name ? opt.element_name(e) : std::to_string(e);
 }
 
 template <class Array>
@@ -176,16 +190,17 @@ struct Memos {
   OrientationMemo<D>* of(Space sp) const { return sp == Space::world ? world : material; }
 };
 
-void add_orientation_violation(CheckReport& r, std::size_t cap, Space sp, int o, EId e,
+void add_orientation_violation(CheckReport& r, const CheckOptions& opt, Space sp, int o, EId e,
                                const std::vector<std::int64_t>& verts) {
   Violation v;
   v.invariant = sp == Space::material ? Invariant::I1_material : Invariant::I2_world;
   v.kind = std::string(o < 0 ? "inverted_" : "degenerate_") + space_name(sp);
   v.elements = {e};
   v.vertices = verts;
-  v.message = "element " + std::to_string(e) + " (vertices " + ids_text(verts) + ") is " +
-              (o < 0 ? "inverted" : "degenerate") + " in " + space_name(sp) + " space";
-  r.add(std::move(v), cap);
+  v.message = "element " + element_text(opt, e) +
+              (opt.element_name_shows_vertices ? "" : " (vertices " + ids_text(verts) + ")") +
+              " is " + (o < 0 ? "inverted" : "degenerate") + " in " + space_name(sp) + " space";
+  r.add(std::move(v), opt.max_examples);
 }
 
 }  // namespace
@@ -444,7 +459,11 @@ void report_facet_group(CheckReport& r, const CheckOptions& opt, const Facet<D>&
   v.vertices = to_ids(key);
   v.elements = std::vector<std::int64_t>(es.begin(), es.end());
   v.message = std::string(D == 2 ? "edge " : "triangle ") + ids_text(v.vertices) + " lies in " +
-              std::to_string(es.size()) + " elements: " + ids_text(v.elements);
+              std::to_string(es.size()) + " elements:";
+  for (EId e : es) {
+    v.message += ' ';
+    v.message += element_text(opt, e);
+  }
   r.add(std::move(v), opt.max_examples);
 }
 
@@ -455,7 +474,7 @@ void report_same_side(CheckReport& r, const CheckOptions& opt, const Facet<D>& k
   v.kind = "facet_orientation";
   v.vertices = to_ids(key);
   v.elements = {a, b};
-  v.message = "elements " + std::to_string(a) + " and " + std::to_string(b) +
+  v.message = "elements " + element_text(opt, a) + " and " + element_text(opt, b) +
               " induce the same orientation on their shared facet " + ids_text(v.vertices) +
               " (they fold over each other)";
   r.add(std::move(v), opt.max_examples);
@@ -526,7 +545,8 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
       v.kind = "repeated_vertex";
       v.elements = {e};
       v.vertices = to_ids(s);
-      v.message = "element " + std::to_string(e) + " repeats a vertex: " + ids_text(v.vertices);
+      v.message = "element " + element_text(opt, e) + " repeats a vertex" +
+                  (opt.element_name_shows_vertices ? "" : ": " + ids_text(v.vertices));
       r.add(std::move(v), opt.max_examples);
       ++r.world.degenerate;
       ++r.material.degenerate;
@@ -543,7 +563,7 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
         continue;
       }
       (o < 0 ? counts.negative : counts.degenerate)++;
-      add_orientation_violation(r, opt.max_examples, sp, o, e, to_ids(s));
+      add_orientation_violation(r, opt, sp, o, e, to_ids(s));
     }
   }
   if (!opt.manifold) return r;
@@ -663,14 +683,14 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
                   "repeated_vertex",
                   {e},
                   to_ids(s),
-                  "element " + std::to_string(e) + " repeats a vertex"};
+                  "element " + element_text(opt, e) + " repeats a vertex"};
       r.add(std::move(v), opt.max_examples);
       continue;
     }
     for (Space sp : {Space::world, Space::material}) {
       if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
       const int o = orientation_of(m, s, sp);
-      if (o <= 0) add_orientation_violation(r, opt.max_examples, sp, o, e, to_ids(s));
+      if (o <= 0) add_orientation_violation(r, opt, sp, o, e, to_ids(s));
     }
     if (!opt.manifold) continue;
     // Facets of e: the elements containing each one, from the incidence lists.
@@ -971,12 +991,12 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     const EId e = after_ids[k];
     const Simplex<D>& s = m.element(e);
     const int om = orientation_of(m, s, Space::material);
-    if (om <= 0) add_orientation_violation(r, opt.max_examples, Space::material, om, e, to_ids(s));
+    if (om <= 0) add_orientation_violation(r, opt, Space::material, om, e, to_ids(s));
     const int ow = orientation_of(m, s, Space::world);
     if (ow > 0) continue;
     // A changed (not new) element may stay non-positive only if it was so before.
     if (!is_added[k] && pred::orient<D>(before_corners(s, Space::world).data()) <= 0) continue;
-    add_orientation_violation(r, opt.max_examples, Space::world, ow, e, to_ids(s));
+    add_orientation_violation(r, opt, Space::world, ow, e, to_ids(s));
   }
   // I4: boundary vertices never move.
   // A boundary vertex may move only within the flat boundary around it: its boundary
@@ -1040,13 +1060,20 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     for (const auto& s : survivors) before.add_simplex<D>(before_corners(s, sp).data());
     for (EId e : after_ids) after.add_simplex<D>(m.corners(sp, e).data());
     if (before != after) {
+      // Decimals in the message (the change too: two measures a rounding apart print
+      // alike), the exact rationals beside it.
+      pred::ExactMeasure change = after;
+      change.add(before, -1);
       Violation v{Invariant::I4_domain,
                   std::string("measure_changed_") + space_name(sp),
                   {},
                   {},
                   std::string("the operation changed the exact ") + space_name(sp) +
-                      " measure of its region from " + before.to_string() + " to " +
-                      after.to_string()};
+                      " measure of its region from " + decimal(before.to_double()) + " to " +
+                      decimal(after.to_double()) + " (by " + decimal(change.to_double()) + ")"};
+      v.exact = {{"before", before.to_string()},
+                 {"after", after.to_string()},
+                 {"change", change.to_string()}};
       r.add(std::move(v), opt.max_examples);
     }
   }
@@ -1076,28 +1103,42 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // its part has a boundary only on the planes' common line, so its winding number is
   // constant on either side of that line, hence zero.)
   for (const auto& piece : changed_pieces<D>(leftover)) {
-    bool flat = true;
+    bool flat[2] = {true, true};  // world, material
     for (Space sp : {Space::world, Space::material}) {
       std::vector<const double*> pts;
       for (int f : piece)
         for (VId w : leftover[f].first)
           pts.push_back(leftover[f].second ? fp.position_before(m, sp, w).data()
                                            : m.position(sp, w).data());
-      flat = flat && on_flat_pieces<D>(pts);
+      flat[sp == Space::world ? 0 : 1] = on_flat_pieces<D>(pts);
     }
-    if (flat) continue;
-    std::vector<VId> where;
-    for (int f : piece)
-      where.insert(where.end(), leftover[f].first.begin(), leftover[f].first.end());
-    std::sort(where.begin(), where.end());
-    where.erase(std::unique(where.begin(), where.end()), where.end());
+    if (flat[0] && flat[1]) continue;
+    std::vector<std::vector<std::int64_t>> facets;
+    std::string was, now;
+    for (bool before : {true, false})
+      for (int f : piece) {
+        if (leftover[f].second != before) continue;
+        std::string& out = before ? was : now;
+        out +=
+            std::string(out.empty() ? "" : ", ") + "(" + ids_text(to_ids(leftover[f].first)) + ")";
+        facets.push_back(to_ids(leftover[f].first));
+      }
+    std::vector<std::int64_t> vertices;
+    for (const auto& f : facets) vertices.insert(vertices.end(), f.begin(), f.end());
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
     Violation v{Invariant::I4_domain,
                 "boundary_changed",
                 {},
-                to_ids(where),
-                "boundary facets around " + ids_text(to_ids(where)) +
-                    " were re-tessellated but not within one exact line (2D) or two exact "
-                    "planes (3D)"};
+                vertices,
+                "boundary facets " + (was.empty() ? std::string("none") : was) +
+                    " were replaced by " + (now.empty() ? std::string("none") : now) +
+                    ", but these facets do not lie on " +
+                    (D == 2 ? "one exact line" : "at most two exact planes") + " in " +
+                    (!flat[0] && !flat[1] ? "world and material space"
+                     : !flat[0]           ? "world space"
+                                          : "material space")};
+    v.facets = facets;
     r.add(std::move(v), opt.max_examples);
   }
   // The local check, less its orientation verdicts: those were judged above (for world

@@ -270,11 +270,12 @@ unsupported() {
   irc=$?
   local indsum
   indsum=$($PY -c 'import json,sys; d=json.load(open(sys.argv[1])); o=d["orientation"]; print("%dD %d elements, orientation +%d/-%d/0:%d, valid %s" % (d["dimension"], d["elements"], o["positive"], o["negative"], o["degenerate"], d["valid"]))' "$tag.ind.json" 2>/dev/null || head -c 200 "$tag.ind.err")
-  if [ "$rc" = 2 ] && [ "$(wc -l <"$tag.rev.err")" = 1 ] && grep -qF "$file" "$tag.rev.err" && [ ! -s "$tag.rev.json" ]; then
+  if [ "$rc" = 2 ] && [ "$(wc -l <"$tag.rev.err")" = 1 ] && grep -qF "$file" "$tag.rev.err" &&
+    $PY -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d["valid"] is False and d["exit_code"] == 2 and d["error"]["message"] else 1)' "$tag.rev.json" 2>/dev/null; then
     echo "UNSUPPORTED $name: $why; revmesh exit 2: $(cat "$tag.rev.err"); independent checker (meshio) exit $irc: $indsum"
     notes+=("$name: unsupported ($why): $(cat "$tag.rev.err")")
   elif [ "$rc" = 2 ]; then
-    echo "FAIL $name: revmesh exit 2 without a one-line message naming $file: $(head -c 300 "$tag.rev.err")"
+    echo "FAIL $name: revmesh exit 2 without a one-line message naming $file (and a JSON error object on stdout): $(head -c 300 "$tag.rev.err")"
     failed=$((failed + 1))
   else
     echo "UNSUPPORTED $name: $why; revmesh read it anyway (exit $rc); independent checker exit $irc: $indsum"

@@ -57,11 +57,15 @@ function replayJson(mesh, trace) {
   if (r.status !== 0 && r.status !== 1) throw new Error(`replay exited ${r.status}: ${r.stderr}`);
   return JSON.parse(r.stdout);
 }
+// A trace's lines, in file order (element k - 1 is line k): the header line that names
+// the start mesh first, then the operations.
 const traceLines = (file) =>
   readFileSync(join(work, file), 'utf8')
     .split('\n')
     .filter((l) => l.trim() !== '')
     .map((l) => JSON.parse(l));
+// The page's positions count operation lines; the header is not one.
+const operationLines = (lines) => lines.filter((l) => l.op !== undefined);
 
 // Boundary facets (facets in exactly one element) of a mesh file, counted by meshio: what
 // the page draws of a tetrahedral mesh without a clipping plane.
@@ -184,7 +188,8 @@ const cases = {
     const summary = JSON.parse(readFileSync(join(work, 'run', 'summary.json'), 'utf8'));
     await withPage('view.html', async (page) => {
       let st = await state(page);
-      equal([st.position, st.positions, st.verdict], [0, lines.length, 'start'], 'opens at the start');
+      check(lines[0].revmesh_trace === 1, 'the trace starts with its header line', JSON.stringify(lines[0]));
+      equal([st.position, st.positions, st.verdict], [0, operationLines(lines).length, 'start'], 'opens at the start');
       equal([st.elements, st.vertices], [report.elements, report.vertices], 'the start mesh: revmesh check --json');
       equal(st.faces, [st.elements, st.elements], '2D: each view draws every triangle');
       await drawn(page, 'start');
@@ -194,9 +199,9 @@ const cases = {
       await page.keyboard.press('ArrowLeft');
       st = await state(page);
       equal(st.position, 1, 'arrow keys step');
-      compareLine(st, lines[0], 1, 'rect.vtu', 't.jsonl');
+      compareLine(st, lines[1], 2, 'rect.vtu', 't.jsonl'); // line 1 is the header
       // Every kind of line, the first of each op.
-      const seen = new Set(lines.map((l) => l.op));
+      const seen = new Set(operationLines(lines).map((l) => l.op));
       check(seen.has('flip') && seen.has('deform'), 'the trace has flips and deform lines', [...seen].join(' '));
       for (const op of seen) {
         const k = lines.findIndex((l) => l.op === op) + 1;
@@ -211,7 +216,7 @@ const cases = {
       st = await state(page);
       equal([st.op, st.step], ['deform', 2], 'arrow down: the second deformation step');
       // The last line, then back to the start: the start mesh again.
-      const last = await hook(page, 'seek', lines.length);
+      const last = await hook(page, 'seek', operationLines(lines).length);
       compareLine(last, lines[lines.length - 1], lines.length, 'rect.vtu', 't.jsonl');
       equal([last.elements, last.vertices], [summary.final.elements, summary.final.vertices], 'the last line: the final mesh of summary.json');
       equal(last.faces, [last.elements, last.elements], '2D: every triangle drawn at the end');
@@ -256,7 +261,7 @@ const cases = {
       compareLine(back, lines[k - 1], k, 'bar.vtu', 'run/trace.jsonl');
       compareMesh(back, report, lines, k);
       equal(back.faces, there.faces, 'stepping back: the same faces drawn');
-      const end = await hook(page, 'seek', lines.length);
+      const end = await hook(page, 'seek', operationLines(lines).length);
       equal([end.elements, end.vertices], [summary.final.elements, summary.final.vertices], 'the last line: the final mesh of summary.json');
       const finalSurface = boundaryFacets('run/final.vtu');
       equal(end.faces, [finalSurface, finalSurface], 'the last line: the boundary facets of final.vtu (meshio)');
@@ -297,7 +302,8 @@ const cases = {
     await withPage('view.html', async (page) => {
       let st = await state(page);
       equal(st.first_failure_line, planted, 'the page knows the first failure');
-      equal(st.positions, planted, 'replay stopped there: the page ends there');
+      // Positions count operation lines: all before the planted one, less the header.
+      equal(st.positions, planted - 1, 'replay stopped there: the page ends there');
       await page.click('#fail');
       st = await state(page);
       const f = r.first_failure;
