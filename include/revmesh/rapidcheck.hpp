@@ -64,7 +64,8 @@ inline rc::Gen<GeneratedMesh> meshes(int dim, int max_points = 24) {
       const auto picks = *rc::gen::container<std::vector<int>>(rc::gen::inRange(0, 102));
       for (std::size_t i = 0; i < picks.size() && static_cast<int>(i) < max_points / 2; ++i)
         points.push_back(picks[i]);
-      while (static_cast<int>(points.size()) < dim) points.push_back(static_cast<double>(points.size()));
+      while (static_cast<int>(points.size()) < dim)
+        points.push_back(static_cast<double>(points.size()));
     } else {
       const auto coords = *rc::gen::container<std::vector<int>>(rc::gen::inRange(0, 17));
       const std::size_t n = std::min<std::size_t>(coords.size() / dim, max_points);

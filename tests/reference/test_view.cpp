@@ -3,8 +3,8 @@
 // page, and `revmesh view` / `run --view` on the command line. The page itself is tested
 // in a browser (tests/viewer/browser_test.mjs, label `browser`).
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
