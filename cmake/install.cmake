@@ -29,7 +29,7 @@ install(FILES "${_revmesh_root}/include/revmesh/oracle.hpp"
 install(EXPORT revmeshTargets NAMESPACE revmesh:: DESTINATION ${REVMESH_INSTALL_CMAKEDIR})
 
 # Static libraries carry their PRIVATE dependencies into the link interface
-# ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib (mesh files), nlohmann_json,
+# ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib and pugixml (mesh files), nlohmann_json,
 # simdjson and OpenSSL's libcrypto (traces). The package must define those targets for its consumers too.
 get_target_property(_revmesh_type revmesh_predicates TYPE)
 if(_revmesh_type STREQUAL "STATIC_LIBRARY")
@@ -47,6 +47,7 @@ include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.3 NO_MODULE)
 if(@REVMESH_STATIC@)
   find_dependency(ZLIB)
+  find_dependency(pugixml 1.11)
   find_dependency(nlohmann_json 3)
   find_dependency(simdjson)
   find_dependency(OpenSSL COMPONENTS Crypto)

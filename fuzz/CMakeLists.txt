@@ -26,7 +26,9 @@ if(REVMESH_LIBFUZZER)
     ${PROJECT_SOURCE_DIR}/reference/io_tetgen.cpp)
   target_include_directories(revmesh_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR})
   target_compile_options(revmesh_fuzz_io PUBLIC -fsanitize=fuzzer-no-link ${REVMESH_FUZZ_FLAGS})
-  target_link_libraries(revmesh_fuzz_io PUBLIC ZLIB::ZLIB)
+  # pugixml (the .vtu XML) is Debian's build, not instrumented: coverage guides the reader only.
+  find_package(pugixml 1.11 REQUIRED)
+  target_link_libraries(revmesh_fuzz_io PUBLIC ZLIB::ZLIB pugixml::pugixml)
   # fuzz_read_vtu, fuzz_read_vtk, fuzz_read_msh, fuzz_read_medit, fuzz_read_tetgen.
   foreach(format vtu vtk msh medit tetgen)
     add_executable(fuzz_read_${format} fuzz_read_mesh.cpp)

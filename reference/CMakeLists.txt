@@ -1,10 +1,13 @@
-# Core: mesh with two spaces, quality, mesh files, starting meshes.
+# Core: mesh with two spaces, quality, mesh files, starting meshes. pugixml parses the XML of
+# .vtu files (Debian's libpugixml-dev; its package config defines pugixml::pugixml).
+find_package(pugixml 1.11 REQUIRED)
 add_library(revmesh_core
   io.cpp io_vtu.cpp io_vtk.cpp io_msh.cpp io_medit.cpp io_tetgen.cpp
   quality.cpp generate.cpp print_error.cpp)
 target_include_directories(revmesh_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/revmesh>)
-target_link_libraries(revmesh_core PUBLIC revmesh_predicates Eigen3::Eigen PRIVATE ZLIB::ZLIB)
+target_link_libraries(revmesh_core PUBLIC revmesh_predicates Eigen3::Eigen PRIVATE ZLIB::ZLIB
+  pugixml::pugixml)
 set_target_properties(revmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The revmesh command.

@@ -111,7 +111,8 @@ inline void append_int(std::string& s, std::int64_t x) {
 }
 
 // Format back ends: parse a whole-file buffer / produce the whole file content.
-RawMesh read_vtu(const std::string& file, const std::string& buf);
+// read_vtu parses buf in place (pugixml writes string terminators into it).
+RawMesh read_vtu(const std::string& file, std::string& buf);
 RawMesh read_msh(const std::string& file, const std::string& buf);
 RawMesh read_medit(const std::string& file, const std::string& buf);
 RawMesh read_tetgen(const std::string& node_file, const std::string& ele_file);

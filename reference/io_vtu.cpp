@@ -1,14 +1,16 @@
 // VTK XML UnstructuredGrid (.vtu) files.
 //
 // Reading: ASCII, inline base64 binary, and appended (raw or base64) DataArrays, with or
-// without vtkZLibDataCompressor (UInt32 or UInt64 headers, the multi-block layout). The XML is
-// scanned by a small tag scanner (no XML library); every malformed input is an IoError.
+// without vtkZLibDataCompressor (UInt32 or UInt64 headers, the multi-block layout). The XML
+// (the file up to any appended data) is parsed by pugixml, in place in the file's buffer; every
+// malformed input is an IoError.
 // Writing: ascii, base64, or base64 + zlib (UInt64 header), Float64 points and Int64 cells.
 #include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <pugixml.hpp>
 
 #include "reference/io_common.hpp"
 
@@ -19,154 +21,75 @@ namespace {
 constexpr std::int64_t kMaxCount = std::numeric_limits<std::int32_t>::max();
 
 // ---------------------------------------------------------------------------------------------
-// XML tag scanner
-
-struct Attr {
-  std::string_view name, value;
-};
-
-struct Tag {
-  std::string_view name;
-  bool closing = false, self_closing = false;
-  std::vector<Attr> attrs;
-  std::size_t line = 0;
-  std::size_t begin = 0;  // position of '<'
-  std::size_t end = 0;    // position after '>'
-
-  std::string_view attr(std::string_view n) const {
-    for (const Attr& a : attrs)
-      if (a.name == n) return a.value;
-    return {};
-  }
-  bool has(std::string_view n) const {
-    for (const Attr& a : attrs)
-      if (a.name == n) return true;
-    return false;
-  }
-};
+// XML helpers (pugixml)
 
 inline bool xml_space(char c) {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r';
 }
 
-class XmlScanner {
- public:
-  XmlScanner(std::string_view buf, const std::string& file) : buf_(buf), file_(file) {}
+// Line breaks in [p, end), counted in blocks of 240 bytes (a multiple of the vector width, and
+// below 256 for a byte-sized counter): compilers vectorise that loop, several times faster
+// than std::count.
+std::size_t count_newlines(const char* p, const char* end) {
+  std::size_t n = 0;
+  while (p < end) {
+    const char* block = p + std::min<std::size_t>(static_cast<std::size_t>(end - p), 240);
+    unsigned char c = 0;
+    for (; p < block; ++p) c += *p == '\n';
+    n += c;
+  }
+  return n;
+}
 
-  // Next element tag (comments, processing instructions and declarations skipped).
-  bool next(Tag& t) {
-    for (;;) {
-      std::size_t lt = buf_.find('<', pos_);
-      if (lt == std::string_view::npos) {
-        pos_ = buf_.size();
-        return false;
-      }
-      pos_ = lt;
-      std::string_view rest = buf_.substr(lt);
-      if (rest.substr(0, 4) == "<!--") {
-        skip_past("-->", lt);
-      } else if (rest.substr(0, 9) == "<![CDATA[") {
-        skip_past("]]>", lt);
-      } else if (rest.substr(0, 2) == "<?") {
-        skip_past("?>", lt);
-      } else if (rest.substr(0, 2) == "<!") {
-        skip_past(">", lt);
-      } else {
-        parse_tag(t);
-        return true;
-      }
-    }
-  }
+// No entity expansion, no end-of-line or attribute normalisation: names, attribute values and
+// text are the file's bytes. CDATA sections count as text; comments, processing instructions and
+// declarations are skipped.
+constexpr unsigned kXmlOptions = pugi::parse_minimal | pugi::parse_cdata;
 
-  std::size_t line_at(std::size_t p) {
-    if (p < counted_) {  // never happens for monotone queries; recount from the start
-      counted_ = 0;
-      line_ = 1;
-    }
-    p = std::min(p, buf_.size());
-    line_ += static_cast<std::size_t>(std::count(buf_.begin() + counted_, buf_.begin() + p, '\n'));
-    counted_ = p;
-    return line_;
-  }
-  std::size_t pos() const { return pos_; }
-  std::string_view text(std::size_t from, std::size_t to) const {
-    return buf_.substr(from, to - from);
-  }
+// An attribute's value, "" when the attribute is absent.
+std::string_view attr(pugi::xml_node n, const char* name) {
+  return n.attribute(name).value();
+}
 
- private:
-  [[noreturn]] void fail_at(std::size_t p, std::string_view msg) {
-    fail_line(file_, line_at(p), msg);
-  }
-  void skip_past(std::string_view end, std::size_t from) {
-    std::size_t e = buf_.find(end, from + 2);
-    if (e == std::string_view::npos) fail_at(from, "unterminated XML comment or declaration");
-    pos_ = e + end.size();
-  }
-  void skip_space() {
-    while (pos_ < buf_.size() && xml_space(buf_[pos_])) ++pos_;
-  }
-  static bool name_char(char c) {
-    return !xml_space(c) && c != '/' && c != '>' && c != '=' && c != '<' && c != '"' && c != '\'';
-  }
-  std::string_view name() {
-    std::size_t s = pos_;
-    while (pos_ < buf_.size() && name_char(buf_[pos_])) ++pos_;
-    return buf_.substr(s, pos_ - s);
-  }
-  void parse_tag(Tag& t) {
-    const std::size_t lt = pos_;
-    t.attrs.clear();
-    t.closing = t.self_closing = false;
-    t.begin = lt;
-    t.line = line_at(lt);
-    ++pos_;
-    if (pos_ < buf_.size() && buf_[pos_] == '/') {
-      t.closing = true;
-      ++pos_;
-    }
-    t.name = name();
-    if (t.name.empty()) fail_at(lt, "malformed XML tag");
-    for (;;) {
-      skip_space();
-      if (pos_ >= buf_.size()) fail_at(lt, "unterminated XML tag <" + printable(t.name) + ">");
-      char c = buf_[pos_];
-      if (c == '>') {
-        ++pos_;
-        break;
-      }
-      if (c == '/' && !t.closing) {
-        ++pos_;
-        if (pos_ >= buf_.size() || buf_[pos_] != '>')
-          fail_at(lt, "malformed XML tag <" + printable(t.name) + ">");
-        ++pos_;
-        t.self_closing = true;
-        break;
-      }
-      if (t.closing) fail_at(lt, "malformed closing tag </" + printable(t.name) + ">");
-      std::string_view an = name();
-      if (an.empty()) fail_at(lt, "malformed attribute in <" + printable(t.name) + ">");
-      skip_space();
-      if (pos_ >= buf_.size() || buf_[pos_] != '=')
-        fail_at(lt, "attribute " + printable(an) + " has no value");
-      ++pos_;
-      skip_space();
-      if (pos_ >= buf_.size() || (buf_[pos_] != '"' && buf_[pos_] != '\''))
-        fail_at(lt, "attribute " + printable(an) + " value is not quoted");
-      char q = buf_[pos_++];
-      std::size_t e = buf_.find(q, pos_);
-      if (e == std::string_view::npos) fail_at(lt, "unterminated attribute value");
-      t.attrs.push_back({an, buf_.substr(pos_, e - pos_)});
-      pos_ = e + 1;
-    }
-    t.end = pos_;
-  }
+bool is_element(pugi::xml_node n, std::string_view name) {
+  return n.type() == pugi::node_element && name == n.name();
+}
 
-  std::string_view buf_;
-  const std::string& file_;
-  std::size_t pos_ = 0;
-  std::size_t counted_ = 0;
-  std::size_t line_ = 1;
-};
+pugi::xml_node first_element(pugi::xml_node parent) {
+  pugi::xml_node n = parent.first_child();
+  while (n && n.type() != pugi::node_element) n = n.next_sibling();
+  return n;
+}
+
+// The node after n in document order; n's subtree is skipped unless descend.
+pugi::xml_node next_in_order(pugi::xml_node n, bool descend) {
+  if (descend && n.first_child()) return n.first_child();
+  while (n && !n.next_sibling()) n = n.parent();
+  return n ? n.next_sibling() : n;
+}
+
+// The reader's message for a pugixml error. at_end: parsing stopped at the end of the input.
+std::string xml_error_message(pugi::xml_parse_status s, bool at_end, const char* what) {
+  switch (s) {
+    case pugi::status_bad_pi:
+    case pugi::status_bad_comment:
+    case pugi::status_bad_cdata:
+    case pugi::status_bad_doctype:
+      return at_end ? "unterminated XML comment or declaration"
+                    : "malformed XML comment or declaration";
+    case pugi::status_unrecognized_tag:
+    case pugi::status_bad_start_element:
+      return at_end ? "unterminated XML tag" : "malformed XML tag";
+    case pugi::status_bad_attribute:
+      return at_end ? "unterminated XML tag" : "malformed XML attribute";
+    case pugi::status_bad_end_element:
+      return at_end ? "unterminated closing tag" : "malformed closing tag";
+    case pugi::status_end_element_mismatch:
+      return at_end ? "unterminated XML element (closing tag missing)" : "mismatched closing tag";
+    default:
+      return std::string("XML error: ") + what;
+  }
+}
 
 // ---------------------------------------------------------------------------------------------
 // Data types and decoding
@@ -302,9 +225,11 @@ class Bytes {
 };
 
 struct ArrayInfo {
-  Tag tag;
-  std::string section;                  // Points, Cells, PointData, CellData, other
-  std::vector<std::string_view> texts;  // text directly inside the DataArray
+  pugi::xml_node node;
+  std::string_view section;             // Points, Cells, PointData, CellData, FieldData, other
+  std::vector<std::string_view> texts;  // text (and CDATA) directly inside the DataArray
+  std::ptrdiff_t offset = 0;            // pugixml offsets, for error lines: the tag,
+  std::ptrdiff_t text_offset = 0;       // and the start of the first text
 };
 
 struct FileInfo {
@@ -327,141 +252,197 @@ std::uint64_t read_uint(const char* p, std::size_t n, bool little) {
 
 class VtuReader {
  public:
-  VtuReader(const std::string& file, const std::string& buf) : file_(file), buf_(buf) {}
+  // buf is parsed in place: pugixml writes its string terminators into it.
+  VtuReader(const std::string& file, std::string& buf) : file_(file), buf_(buf) {}
 
   RawMesh read() {
-    // Appended data may hold any bytes, '<' included: cut it off before scanning tags.
-    std::string_view xml = buf_;
-    std::size_t app = xml.find("<AppendedData");
-    if (app != std::string_view::npos) {
-      std::size_t gt = xml.find('>', app);
-      if (gt == std::string_view::npos) fail_file(file_, "unterminated <AppendedData> tag");
-      XmlScanner hs(xml.substr(app, gt + 1 - app), file_);
-      Tag at;
-      if (!hs.next(at)) fail_file(file_, "malformed <AppendedData> tag");
-      std::string_view enc = at.attr("encoding");
-      if (enc == "raw" || enc.empty())
-        info_.appended_raw = true;
-      else if (enc == "base64")
-        info_.appended_raw = false;
-      else
-        fail_file(file_, "AppendedData encoding '" + printable(enc) + "' not supported");
-      std::size_t us = xml.find('_', gt + 1);
-      if (us == std::string_view::npos) fail_file(file_, "AppendedData has no '_' marker");
-      for (std::size_t i = gt + 1; i < us; ++i)
-        if (!xml_space(xml[i])) fail_file(file_, "junk before the AppendedData '_' marker");
-      std::size_t end = xml.rfind("</AppendedData>");
-      if (end == std::string_view::npos || end < us + 1) end = xml.size();
-      info_.appended = xml.substr(us + 1, end - us - 1);
-      info_.have_appended = true;
-      xml = xml.substr(0, app);
+    xml_end_ = xml_part();
+    index_lines();
+    buf_[xml_end_] = '\0';  // pugixml's terminator (buf_[size()] is one already)
+    const pugi::xml_parse_result r =
+        doc_.load_buffer_inplace(buf_.data(), xml_end_ + 1, kXmlOptions, pugi::encoding_utf8);
+    const pugi::xml_node root = first_element(doc_);
+    if (!root) {
+      if (r.status != pugi::status_no_document_element) fail_xml(r);
+      fail_line(file_, 1, "not a VTK XML file: no <VTKFile> element");
     }
-    scan(xml);
+    // After an error pugixml keeps the tree parsed so far; a broken start tag is its last
+    // element. So the header is judged first unless it may be that broken tag.
+    const bool broken_tag =
+        r.status == pugi::status_bad_start_element || r.status == pugi::status_bad_attribute;
+    if (r || root.first_child() || !broken_tag) header(root);
+    if (!r && !ends_in_appended_data(r, root)) fail_xml(r);
+    bool descend = true;
+    for (pugi::xml_node n = root; n; n = next_in_order(n, descend))
+      descend = n.type() != pugi::node_element || visit(n);
+    if (pieces_ == 0) fail_file(file_, "no <Piece> element");
     return build();
   }
 
  private:
-  void scan(std::string_view xml) {
-    XmlScanner xs(xml, file_);
-    Tag t;
-    bool have_vtkfile = false, in_piece = false;
-    int pieces = 0;
-    std::string section;
-    ArrayInfo* cur = nullptr;  // open DataArray
-    int child_depth = 0;       // open elements inside the DataArray
-    std::size_t last_end = 0;
-    while (xs.next(t)) {
-      if (cur && child_depth == 0 && t.begin > last_end)
-        cur->texts.push_back(xs.text(last_end, t.begin));
-      last_end = t.end;
-      if (!have_vtkfile) {
-        if (t.closing || t.name != "VTKFile")
-          fail_line(file_, t.line, "not a VTK XML file: expected <VTKFile>");
-        have_vtkfile = true;
-        std::string_view type = t.attr("type");
-        if (type != "UnstructuredGrid")
-          fail_line(file_, t.line,
-                    "VTK file type '" + printable(type) + "' is not UnstructuredGrid");
-        std::string_view bo = t.attr("byte_order");
-        if (bo == "BigEndian")
-          info_.little_endian = false;
-        else if (!bo.empty() && bo != "LittleEndian")
-          fail_line(file_, t.line, "unknown byte_order '" + printable(bo) + "'");
-        std::string_view ht = t.attr("header_type");
-        if (ht == "UInt64")
-          info_.header_size = 8;
-        else if (!ht.empty() && ht != "UInt32")
-          fail_line(file_, t.line, "header_type '" + printable(ht) + "' not supported");
-        std::string_view comp = t.attr("compressor");
-        if (comp == "vtkZLibDataCompressor")
-          info_.zlib = true;
-        else if (!comp.empty())
-          fail_line(file_, t.line, "compressor '" + printable(comp) + "' not supported");
-        continue;
-      }
-      if (cur) {
-        if (t.closing && t.name == "DataArray" && child_depth == 0) {
-          cur = nullptr;
-        } else if (t.name == "DataArray") {
-          fail_line(file_, t.line, "DataArray inside a DataArray");
-        } else if (t.closing) {
-          if (child_depth == 0)
-            fail_line(file_, t.line, "unexpected </" + printable(t.name) + "> in a DataArray");
-          --child_depth;
-        } else if (!t.self_closing) {
-          ++child_depth;
-        }
-        continue;
-      }
-      if (t.name == "Piece") {
-        if (t.closing) {
-          in_piece = false;
-          continue;
-        }
-        if (++pieces > 1) fail_line(file_, t.line, "more than one Piece is not supported");
-        npoints_ = attr_count(t, "NumberOfPoints");
-        ncells_ = attr_count(t, "NumberOfCells");
-        piece_line_ = t.line;
-        in_piece = !t.self_closing;
-      } else if (t.name == "Points" || t.name == "Cells" || t.name == "PointData" ||
-                 t.name == "CellData" || t.name == "FieldData") {
-        if (t.closing)
-          section.clear();
-        else if (!t.self_closing)
-          section = std::string(t.name);
-      } else if (t.name == "DataArray") {
-        if (t.closing) fail_line(file_, t.line, "unexpected </DataArray>");
-        arrays_.push_back({t, in_piece ? section : std::string("other"), {}});
-        if (!t.self_closing) {
-          cur = &arrays_.back();
-          child_depth = 0;
-        }
-      }
-    }
-    if (!have_vtkfile) fail_line(file_, 1, "not a VTK XML file: no <VTKFile> element");
-    if (cur) fail_line(file_, cur->tag.line, "unterminated DataArray");
-    if (pieces == 0) fail_file(file_, "no <Piece> element");
+  // The length of the XML part: the whole file, or, when there is appended data (any bytes,
+  // '<' included), up to the '>' of <AppendedData ...>. Only that part is parsed, as VTK does;
+  // the data runs from after the '_' marker to the last </AppendedData> (or the end).
+  std::size_t xml_part() {
+    const std::string_view all = buf_;
+    const std::size_t app = all.find("<AppendedData");
+    if (app == std::string_view::npos) return all.size();
+    const std::size_t gt = all.find('>', app);
+    if (gt == std::string_view::npos) fail_file(file_, "unterminated <AppendedData> tag");
+    const std::size_t us = all.find('_', gt + 1);
+    if (us == std::string_view::npos) fail_file(file_, "AppendedData has no '_' marker");
+    for (std::size_t i = gt + 1; i < us; ++i)
+      if (!xml_space(all[i])) fail_file(file_, "junk before the AppendedData '_' marker");
+    std::size_t end = all.rfind("</AppendedData>");
+    if (end == std::string_view::npos || end < us + 1) end = all.size();
+    info_.appended = all.substr(us + 1, end - us - 1);
+    info_.have_appended = true;
+    return gt + 1;
   }
 
-  std::int64_t attr_count(const Tag& t, std::string_view n) {
-    std::string_view v = t.attr(n);
+  // The XML part of a file with appended data ends inside <VTKFile><AppendedData ...>: the one
+  // parse error that is expected.
+  bool ends_in_appended_data(const pugi::xml_parse_result& r, pugi::xml_node root) const {
+    return info_.have_appended && r.status == pugi::status_end_element_mismatch && at_end(r) &&
+           is_element(root.last_child(), "AppendedData");
+  }
+
+  // pugixml places an error at the end of the input on its last byte or after it.
+  bool at_end(const pugi::xml_parse_result& r) const {
+    return static_cast<std::size_t>(r.offset) + 1 >= xml_end_;
+  }
+
+  // Newlines before each '<' of the XML part and before its end, counted in one pass before
+  // parsing: in place, pugixml overwrites the byte after each tag or attribute name with '\0',
+  // and that byte may be a line break.
+  void index_lines() {
+    const char* xml = buf_.data();
+    std::size_t newlines = 0, from = 0;
+    for (;;) {
+      const void* lt = std::memchr(xml + from, '<', xml_end_ - from);
+      const std::size_t to = lt ? static_cast<const char*>(lt) - xml : xml_end_;
+      newlines += count_newlines(xml + from, xml + to);
+      marks_.push_back({to, newlines});
+      if (to == xml_end_) return;
+      from = to + 1;
+    }
+  }
+
+  // The 1-based line of a pugixml offset: from the first mark at or after offset - 1, counting
+  // back over bytes pugixml leaves alone (a node's text, an element's '<', the input after
+  // the point where parsing stopped).
+  std::size_t line_at(std::ptrdiff_t offset) const {
+    const std::size_t o =
+        std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(offset, 0)), xml_end_);
+    auto m = std::lower_bound(marks_.begin(), marks_.end(), o == 0 ? 0 : o - 1,
+                              [](const Mark& k, std::size_t p) { return k.pos < p; });
+    const char* xml = buf_.data();
+    const std::size_t back = m->pos > o ? count_newlines(xml + o, xml + m->pos) : 0;
+    return 1 + m->newlines - back;
+  }
+  [[noreturn]] void fail_at(pugi::xml_node n, std::string_view msg) const {
+    fail_line(file_, line_at(n.offset_debug()), msg);
+  }
+  [[noreturn]] void fail_xml(const pugi::xml_parse_result& r) const {
+    fail_line(file_, line_at(r.offset), xml_error_message(r.status, at_end(r), r.description()));
+  }
+
+  // The <VTKFile> element: the first element of the file.
+  void header(pugi::xml_node root) {
+    if (!is_element(root, "VTKFile")) fail_at(root, "not a VTK XML file: expected <VTKFile>");
+    std::string_view type = attr(root, "type");
+    if (type != "UnstructuredGrid")
+      fail_at(root, "VTK file type '" + printable(type) + "' is not UnstructuredGrid");
+    std::string_view bo = attr(root, "byte_order");
+    if (bo == "BigEndian")
+      info_.little_endian = false;
+    else if (!bo.empty() && bo != "LittleEndian")
+      fail_at(root, "unknown byte_order '" + printable(bo) + "'");
+    std::string_view ht = attr(root, "header_type");
+    if (ht == "UInt64")
+      info_.header_size = 8;
+    else if (!ht.empty() && ht != "UInt32")
+      fail_at(root, "header_type '" + printable(ht) + "' not supported");
+    std::string_view comp = attr(root, "compressor");
+    if (comp == "vtkZLibDataCompressor")
+      info_.zlib = true;
+    else if (!comp.empty())
+      fail_at(root, "compressor '" + printable(comp) + "' not supported");
+  }
+
+  // One element, in document order; false: do not look inside (a DataArray's content is data).
+  bool visit(pugi::xml_node n) {
+    const std::string_view name = n.name();
+    if (name == "Piece") {
+      if (++pieces_ > 1) fail_at(n, "more than one Piece is not supported");
+      npoints_ = attr_count(n, "NumberOfPoints");
+      ncells_ = attr_count(n, "NumberOfCells");
+      piece_ = n;
+    } else if (name == "AppendedData") {
+      std::string_view enc = attr(n, "encoding");
+      if (enc == "base64")
+        info_.appended_raw = false;
+      else if (enc != "raw" && !enc.empty())
+        fail_at(n, "AppendedData encoding '" + printable(enc) + "' not supported");
+    } else if (name == "DataArray") {
+      add_array(n);
+      return false;
+    }
+    return true;
+  }
+
+  void add_array(pugi::xml_node n) {
+    auto data_array = [](pugi::xml_node c) { return is_element(c, "DataArray"); };
+    if (pugi::xml_node inner = n.find_node(data_array))
+      fail_at(inner, "DataArray inside a DataArray");
+    ArrayInfo a{n, section_of(n), {}, n.offset_debug(), 0};
+    a.text_offset = a.offset;
+    for (pugi::xml_node c = n.first_child(); c; c = c.next_sibling()) {
+      if (c.type() != pugi::node_pcdata && c.type() != pugi::node_cdata) continue;
+      if (a.texts.empty()) a.text_offset = c.offset_debug();
+      a.texts.emplace_back(c.value());
+    }
+    arrays_.push_back(std::move(a));
+  }
+
+  // A DataArray's section: its nearest Points, Cells, PointData, CellData or FieldData ancestor
+  // below its Piece ("" if none); "other" outside any Piece.
+  static std::string_view section_of(pugi::xml_node n) {
+    std::string_view section;
+    for (pugi::xml_node p = n.parent(); p; p = p.parent()) {
+      const std::string_view pn = p.name();
+      if (pn == "Piece") return section;
+      if (section.empty() && (pn == "Points" || pn == "Cells" || pn == "PointData" ||
+                              pn == "CellData" || pn == "FieldData"))
+        section = pn;
+    }
+    return "other";
+  }
+
+  std::int64_t attr_count(pugi::xml_node n, const char* name) const {
+    std::string_view v = attr(n, name);
     std::int64_t x = 0;
     if (parse_int64(v, x) != NumStatus::ok || x < 0 || x > kMaxCount)
-      fail_line(file_, t.line, "invalid " + std::string(n) + " '" + printable(v) + "'");
+      fail_at(n, "invalid " + std::string(name) + " '" + printable(v) + "'");
     return x;
   }
 
   const ArrayInfo* find(std::string_view section, std::string_view name, bool first) const {
     for (const ArrayInfo& a : arrays_)
-      if (a.section == section && (first || a.tag.attr("Name") == name)) return &a;
+      if (a.section == section && (first || attr(a.node, "Name") == name)) return &a;
     return nullptr;
   }
 
   [[noreturn]] void fail_array(const ArrayInfo& a, std::string_view msg) const {
-    std::string_view n = a.tag.attr("Name");
-    fail_line(file_, a.tag.line,
+    std::string_view n = attr(a.node, "Name");
+    fail_line(file_, line_at(a.offset),
               "DataArray '" + printable(n.empty() ? std::string_view("?") : n) +
                   "': " + std::string(msg));
+  }
+
+  // The line of text[at], text being a's (joined) text.
+  std::size_t text_line(const ArrayInfo& a, std::string_view text, std::size_t at) const {
+    return line_at(a.text_offset) + count_newlines(text.data(), text.data() + at);
   }
 
   // The array's text: a view of the file when it is one piece, else joined into holder.
@@ -535,21 +516,17 @@ class VtuReader {
   // Reads an array of count values, as doubles or integers (ints out of int64: -1).
   template <class T>
   std::vector<T> values(const ArrayInfo& a, std::size_t count) const {
-    DType dt = dtype_of(a.tag.attr("type"));
-    if (dt == DType::bad) fail_array(a, "unknown type '" + printable(a.tag.attr("type")) + "'");
-    std::string_view fmt = a.tag.attr("format");
+    DType dt = dtype_of(attr(a.node, "type"));
+    if (dt == DType::bad) fail_array(a, "unknown type '" + printable(attr(a.node, "type")) + "'");
+    std::string_view fmt = attr(a.node, "format");
     std::vector<T> out;
     if (fmt == "ascii") {
       std::string holder;
       std::string_view text = joined_text(a, holder);
       out.reserve(std::min(count, text.size() / 2 + 1));
-      std::size_t p = 0, line = a.tag.line;
-      // the text starts right after the tag; count its newlines for error lines
+      std::size_t p = 0;
       while (out.size() < count) {
-        while (p < text.size() && xml_space(text[p])) {
-          if (text[p] == '\n') ++line;
-          ++p;
-        }
+        while (p < text.size() && xml_space(text[p])) ++p;
         if (p >= text.size())
           fail_array(a, "holds " + std::to_string(out.size()) + " values, expected " +
                             std::to_string(count));
@@ -560,14 +537,15 @@ class VtuReader {
           double v = 0;
           NumStatus st = parse_double(tok, v);
           if (st == NumStatus::not_finite)
-            fail_line(file_, line, "NaN or infinite value '" + printable(tok) + "'");
+            fail_line(file_, text_line(a, text, s),
+                      "NaN or infinite value '" + printable(tok) + "'");
           if (st != NumStatus::ok)
-            fail_line(file_, line, "invalid number '" + printable(tok) + "'");
+            fail_line(file_, text_line(a, text, s), "invalid number '" + printable(tok) + "'");
           out.push_back(v);
         } else {
           std::int64_t v = 0;
           if (parse_int64(tok, v) != NumStatus::ok)
-            fail_line(file_, line, "invalid integer '" + printable(tok) + "'");
+            fail_line(file_, text_line(a, text, s), "invalid integer '" + printable(tok) + "'");
           out.push_back(v);
         }
       }
@@ -588,9 +566,9 @@ class VtuReader {
     } else if (fmt == "appended") {
       if (!info_.have_appended) fail_array(a, "format appended but no AppendedData");
       std::int64_t off = 0;
-      if (parse_int64(a.tag.attr("offset"), off) != NumStatus::ok || off < 0 ||
+      if (parse_int64(attr(a.node, "offset"), off) != NumStatus::ok || off < 0 ||
           static_cast<std::uint64_t>(off) > info_.appended.size())
-        fail_array(a, "invalid offset '" + printable(a.tag.attr("offset")) + "'");
+        fail_array(a, "invalid offset '" + printable(attr(a.node, "offset")) + "'");
       std::string_view rest = info_.appended.substr(static_cast<std::size_t>(off));
       if (info_.appended_raw) {
         Bytes src(rest);
@@ -665,7 +643,7 @@ class VtuReader {
   }
 
   std::int64_t components(const ArrayInfo& a) const {
-    std::string_view c = a.tag.attr("NumberOfComponents");
+    std::string_view c = attr(a.node, "NumberOfComponents");
     if (c.empty()) return 1;
     std::int64_t n = 0;
     if (parse_int64(c, n) != NumStatus::ok || n < 1 || n > 9)
@@ -677,7 +655,7 @@ class VtuReader {
     const std::size_t np = static_cast<std::size_t>(npoints_);
     const std::size_t nc = static_cast<std::size_t>(ncells_);
     const ArrayInfo* pts = find("Points", "", true);
-    if (!pts) fail_line(file_, piece_line_, "Piece has no Points DataArray");
+    if (!pts) fail_at(piece_, "Piece has no Points DataArray");
     if (components(*pts) != 3) fail_array(*pts, "Points must have 3 components");
     std::vector<double> xyz = values<double>(*pts, 3 * np);
 
@@ -685,7 +663,7 @@ class VtuReader {
     const ArrayInfo* offs = find("Cells", "offsets", false);
     const ArrayInfo* types = find("Cells", "types", false);
     if (!conn || !offs || !types)
-      fail_line(file_, piece_line_, "Cells need connectivity, offsets and types DataArrays");
+      fail_at(piece_, "Cells need connectivity, offsets and types DataArrays");
     std::vector<std::int64_t> off = values<std::int64_t>(*offs, nc);
     std::vector<std::int64_t> ty = values<std::int64_t>(*types, nc);
     std::int64_t nconn = nc ? off.back() : 0;
@@ -747,11 +725,18 @@ class VtuReader {
   }
 
   const std::string& file_;
-  const std::string& buf_;
+  std::string& buf_;  // parsed in place: doc_'s names, values and arrays_' texts point into it
+  std::size_t xml_end_ = 0;  // the XML part is buf_[0, xml_end_)
+  struct Mark {
+    std::size_t pos, newlines;  // a '<' (or xml_end_) and the newlines before it
+  };
+  std::vector<Mark> marks_;
   FileInfo info_;
+  pugi::xml_document doc_;
   std::vector<ArrayInfo> arrays_;
+  int pieces_ = 0;
   std::int64_t npoints_ = 0, ncells_ = 0;
-  std::size_t piece_line_ = 1;
+  pugi::xml_node piece_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -862,7 +847,7 @@ void data_array(std::string& s, const char* type, const char* name, int comps, s
 
 }  // namespace
 
-RawMesh read_vtu(const std::string& file, const std::string& buf) {
+RawMesh read_vtu(const std::string& file, std::string& buf) {
   return VtuReader(file, buf).read();
 }
 

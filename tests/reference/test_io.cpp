@@ -677,7 +677,7 @@ TEST(Malformed, EveryClassGivesIoErrorNamingFileAndLine) {
       {"cnt.vtu", vtu_cells(kVPts, "0 1 2", "4", "10"), ":10: DataArray 'connectivity': holds 3"},
       {"few.vtu", vtu_cells("0 0 0 1 0 0", "0 1 2 3", "4", "10"), ":5: DataArray '?': holds 6"},
       {"trunc.vtu", vtu_cells(kVPts, "0 1 2 3", "4", "10").substr(0, 90),
-       ":3: attribute NumberOfCel has no value"},
+       ":3: unterminated XML tag"},
       {"tag.vtu", "<VTKFile type=\"UnstructuredGrid\">\n<Piece NumberOfPoints=\"4", ":2: unter"},
       {"xml.vtu", "hello world", ":1: not a VTK XML file"},
       {"poly.vtu", "<VTKFile type=\"PolyData\">", ":1: VTK file type 'PolyData' is not"},
