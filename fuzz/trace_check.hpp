@@ -2,7 +2,7 @@
 // the regression runner (trace_regressions.cpp).
 //
 // Input: a first byte selecting the mesh ('3': a unit cube of six Kuhn tetrahedra, else
-// a 2 x 1 rectangle of 16 triangles), then trace text (SPEC section 8). The input is
+// a 2 x 1 rectangle of 16 triangles), then trace text (docs/trace-format.md). The input is
 // replayed with --reverse. Accepted outcomes: any classification of the lines, as long
 // as replay does not throw, and — when it reverses — the starting mesh comes back
 // bit-for-bit. Anything else (an exception, a crash, a sanitizer report, a mesh that is

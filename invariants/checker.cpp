@@ -949,6 +949,79 @@ std::vector<std::vector<int>> changed_pieces(const std::vector<std::pair<Facet<D
   return pieces;
 }
 
+// One boundary facet of a change, oriented (outward), with its points and the sign it has
+// in the difference "new facets minus old ones". Vertex keys tell positions apart: a
+// vertex that moved has one key before and another after.
+template <int D>
+struct SignedFacet {
+  std::array<const double*, D> p;
+  std::array<std::int64_t, D> v;
+  int sign;
+};
+
+// A second way for a piece of a boundary change to keep the boundary's point set, for
+// changes on more than two planes (several 2-2 flips along a bowed side, made inside one
+// insertion): group the piece's facets by the exact plane (3D) or line (2D) each spans;
+// if on each one the difference (new minus old) has no boundary, it is a closed chain in a
+// plane, hence zero (its winding number is 0 far away and changes only across its
+// boundary), so there the old and the new facets cover the same points. A facet that
+// spans no plane fails.
+template <int D>
+bool closed_on_each_plane(const std::vector<SignedFacet<D>>& facets) {
+  std::vector<const SignedFacet<D>*> rep;  // one facet per plane (line)
+  std::vector<std::pair<std::pair<int, std::array<std::int64_t, D - 1>>, int>> ridges;
+  for (const SignedFacet<D>& f : facets) {
+    int group = -1;
+    if constexpr (D == 2) {
+      if (f.p[0][0] == f.p[1][0] && f.p[0][1] == f.p[1][1]) return false;
+      for (std::size_t g = 0; g < rep.size() && group < 0; ++g)
+        if (pred::orient2d(rep[g]->p[0], rep[g]->p[1], f.p[0]) == 0 &&
+            pred::orient2d(rep[g]->p[0], rep[g]->p[1], f.p[1]) == 0)
+          group = static_cast<int>(g);
+    } else {
+      // Collinear points span no plane: every projection onto a coordinate plane is too.
+      bool collinear = true;
+      for (int i = 0; i < 3 && collinear; ++i) {
+        const int j = (i + 1) % 3;
+        const double x[3][2] = {
+            {f.p[0][i], f.p[0][j]}, {f.p[1][i], f.p[1][j]}, {f.p[2][i], f.p[2][j]}};
+        collinear = pred::orient2d(x[0], x[1], x[2]) == 0;
+      }
+      if (collinear) return false;
+      for (std::size_t g = 0; g < rep.size() && group < 0; ++g) {
+        bool on = true;
+        for (const double* q : f.p)
+          on = on && pred::orient3d(rep[g]->p[0], rep[g]->p[1], rep[g]->p[2], q) == 0;
+        if (on) group = static_cast<int>(g);
+      }
+    }
+    if (group < 0) {
+      group = static_cast<int>(rep.size());
+      rep.push_back(&f);
+    }
+    // The boundary of the oriented facet: sum over i of (-1)^i (the facet without v_i).
+    for (int skip = 0; skip < D; ++skip) {
+      std::array<std::int64_t, D - 1> r{};
+      for (int i = 0, k = 0; i < D; ++i)
+        if (i != skip) r[k++] = f.v[i];
+      int sign = f.sign * ((skip & 1) ? -1 : 1);
+      for (int i = 0; i < D - 1; ++i)  // sort, tracking the permutation's parity
+        for (int j = i + 1; j < D - 1; ++j)
+          if (r[j] < r[i]) std::swap(r[i], r[j]), sign = -sign;
+      ridges.push_back({{group, r}, sign});
+    }
+  }
+  std::sort(ridges.begin(), ridges.end());
+  for (std::size_t a = 0; a < ridges.size();) {
+    std::size_t b = a;
+    int sum = 0;
+    for (; b < ridges.size() && ridges[b].first == ridges[a].first; ++b) sum += ridges[b].second;
+    if (sum != 0) return false;
+    a = b;
+  }
+  return true;
+}
+
 }  // namespace
 
 template <int D>
@@ -1094,8 +1167,11 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     }
     leftover.push_back({key, was_before});
   };
-  for (const auto& [key, parity] : only_before) leftover_problem(key, true);
-  for (const auto& [key, parity] : only_after) leftover_problem(key, false);
+  std::vector<int> leftover_parity;  // the orientation of each, as region_boundary gives it
+  for (const auto& [key, parity] : only_before)
+    leftover_problem(key, true), leftover_parity.push_back(parity);
+  for (const auto& [key, parity] : only_after)
+    leftover_problem(key, false), leftover_parity.push_back(parity);
   // Each connected piece of the change (old and new boundary facets joined through shared
   // ridges) on one exact line (2D) or on at most two exact planes (3D): then its old and
   // new facets cover the same point set. (Their difference is a cycle: outside the piece
@@ -1110,7 +1186,30 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
         for (VId w : leftover[f].first)
           pts.push_back(leftover[f].second ? fp.position_before(m, sp, w).data()
                                            : m.position(sp, w).data());
-      flat[sp == Space::world ? 0 : 1] = on_flat_pieces<D>(pts);
+      bool ok = on_flat_pieces<D>(pts);
+      if (!ok) {
+        // Or: flat plane by plane (closed_on_each_plane), the facets oriented outward,
+        // new ones counted +1 and old ones -1.
+        std::vector<SignedFacet<D>> signed_facets;
+        for (std::size_t i = 0; i < piece.size(); ++i) {
+          const auto& [key, was_before] = leftover[piece[i]];
+          SignedFacet<D> sf;
+          sf.sign = was_before ? -1 : 1;
+          for (int k = 0; k < D; ++k) {
+            sf.p[k] = pts[i * D + k];
+            const bool moved =
+                was_before && fp.position_before(m, sp, key[k]) != m.position(sp, key[k]);
+            sf.v[k] = 2 * static_cast<std::int64_t>(key[k]) + (moved ? 1 : 0);
+          }
+          if (leftover_parity[piece[i]]) {
+            std::swap(sf.p[0], sf.p[1]);
+            std::swap(sf.v[0], sf.v[1]);
+          }
+          signed_facets.push_back(sf);
+        }
+        ok = closed_on_each_plane<D>(signed_facets);
+      }
+      flat[sp == Space::world ? 0 : 1] = ok;
     }
     if (flat[0] && flat[1]) continue;
     std::vector<std::vector<std::int64_t>> facets;
@@ -1133,8 +1232,10 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
                 vertices,
                 "boundary facets " + (was.empty() ? std::string("none") : was) +
                     " were replaced by " + (now.empty() ? std::string("none") : now) +
-                    ", but these facets do not lie on " +
-                    (D == 2 ? "one exact line" : "at most two exact planes") + " in " +
+                    ", but these facets neither lie on " +
+                    (D == 2 ? "one exact line nor close up line by line"
+                            : "at most two exact planes nor close up plane by plane") +
+                    " in " +
                     (!flat[0] && !flat[1] ? "world and material space"
                      : !flat[0]           ? "world space"
                                           : "material space")};

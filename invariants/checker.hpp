@@ -1,4 +1,4 @@
-// The invariant checker (SPEC section 3): I1 material validity, I2 world validity,
+// The invariant checker (docs/oracle.md): I1 material validity, I2 world validity,
 // I3 manifoldness, I4 domain preservation. It stands apart from the operations: it only
 // reads a mesh (or a footprint of changes) and reports every violation with ids.
 //

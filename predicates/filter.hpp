@@ -8,7 +8,7 @@
 //
 // Each filter evaluates its determinant in doubles with exactly the expression shape of
 // Shewchuk's analysis (same differences, products and order of sums; relabelled so the
-// sign is the SPEC's), computes the permanent (the same expression with every product
+// sign is revmesh's), computes the permanent (the same expression with every product
 // replaced by its absolute value and every difference of products by a sum), and
 // certifies the sign when |det| > bound. Why the bounds are valid: docs/predicates.md.
 //   * The build uses -ffp-contract=off and no fast-math: every + - * is one IEEE

@@ -90,7 +90,7 @@ int incircle(const double* a, const double* b, const double* c, const double* d)
 // ---- insphere: with p' = p - e, the 4x4 determinant with rows (p'x, p'y, p'z, lift)
 // for p = a, b, c, d, expanded along the lift column into 3x3 minors (abc, bcd, cda,
 // dab), each expanded along z into 2x2 xy-minors. That determinant is negative when e
-// is inside the sphere of a positively oriented (SPEC sense) a, b, c, d, so the
+// is inside the sphere of a positively oriented (revmesh's sense, orient3d > 0) a, b, c, d, so the
 // predicate returns its negation. ----
 
 int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
@@ -121,7 +121,7 @@ int insphere(const double* a, const double* b, const double* c, const double* d,
   return filtered::insphere(a, b, c, d, e);
 }
 
-// The simplex p[0..D] in the SPEC's orientation: orient2d for D = 2, orient3d for D = 3.
+// The simplex p[0..D] in revmesh's orientation: orient2d for D = 2, orient3d for D = 3.
 template <int D>
 int orient(const double* const* p) {
   static_assert(D == 2 || D == 3, "orient<D> is defined for triangles and tetrahedra");

@@ -16,7 +16,7 @@ namespace revmesh::pred {
 // +1 iff a, b, c make a counter-clockwise turn: det[b-a, c-a] > 0.
 int orient2d(const double* a, const double* b, const double* c);
 
-// +1 iff det[b-a, c-a, d-a] > 0 (the SPEC's convention; on the canonical simplex
+// +1 iff det[b-a, c-a, d-a] > 0 (revmesh's convention; on the canonical simplex
 // (0,0,0),(1,0,0),(0,1,0),(0,0,1) it is +1). Equivalently d lies on the side of the
 // plane (a,b,c) from which a, b, c are seen counter-clockwise.
 int orient3d(const double* a, const double* b, const double* c, const double* d);

@@ -1,8 +1,8 @@
 // Barycentric coordinates of a point in a simplex, with an exact containment test.
 //
 // Used wherever a position is carried from one space to the other through the
-// piecewise-affine map of the mesh (SPEC section 1): new and smoothed vertices, and
-// vertices following keyframes.
+// piecewise-affine map of the mesh between its material and world spaces: new and smoothed
+// vertices, and vertices following keyframes.
 #pragma once
 
 #include "predicates/predicates.hpp"

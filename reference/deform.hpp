@@ -1,4 +1,4 @@
-// Deformations (SPEC section 5): maps phi(X, t) of material positions, t in [0, 1].
+// Deformations: maps phi(X, t) of material positions, t in [0, 1].
 //
 // All built-ins work about the mesh's long axis: the longest side of the bounding box
 // of the rest (material) mesh; u in [0, 1] is the position along it, from the near end.

@@ -3,7 +3,7 @@
 // Elements removed (as they were) and added (as they are), vertices created, removed and
 // moved (with positions before and after). Changes undone inside the range cancel out.
 // This one description serves three clients: the invariant checker's per-operation
-// check (I2, I4), the trace writer (SPEC section 8), and replay.
+// check (I2, I4), the trace writer (docs/trace-format.md), and replay.
 #pragma once
 
 #include <algorithm>

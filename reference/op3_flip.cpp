@@ -25,7 +25,7 @@
 // Both are precondition-checked combinatorially (the new edge / face / diagonals must not
 // exist already: the new tets would otherwise share them with the rest of the mesh) and
 // judged by attempt(): every new tet positive in both spaces, the worst one better.
-// Boundary faces and edges are never flipped here (the SPEC's coplanar 2-2 / 4-4 flips
+// Boundary faces and edges are never flipped here (the coplanar 2-2 / 4-4 flips
 // are not implemented; docs/decisions.md).
 #include <algorithm>
 #include <cstdint>

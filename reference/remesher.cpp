@@ -321,15 +321,19 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
   // A nested operation (the smoothing inside an insertion, say) sees its enclosing
   // operation half done; the enclosing one verifies the whole change when it ends.
   if (cfg_.verify != VerifyMode::off && top_level) {
-    const CheckReport rep = cfg_.verify == VerifyMode::full
-                                ? check_mesh(m_, CheckOptions{true, true, true, 5})
-                                : check_operation(m_, fp, [&] {
-                                    CheckOptions o;
-                                    // With the control mesh, material space is valid at
-                                    // all times (every kept change was checked).
-                                    o.material_valid_before = cfg_.control_mesh;
-                                    return o;
-                                  }());
+    // Local mode: the operation's check (I1-I3 around the change, and I4). Full mode: the
+    // whole-mesh check of I1-I3 and the operation's check too, for I4 (the domain and its
+    // boundary), which no whole-mesh check of one state can see.
+    CheckReport rep = check_operation(m_, fp, [&] {
+      CheckOptions o;
+      // With the control mesh, material space is valid at all times (every kept change
+      // was checked).
+      o.material_valid_before = cfg_.control_mesh;
+      return o;
+    }());
+    if (cfg_.verify == VerifyMode::full)
+      for (const auto& v : check_mesh(m_, CheckOptions{true, true, true, 5}).violations)
+        rep.add(v, 5);
     // In full mode world elements left inverted by the deformation are not this
     // operation's fault; only what it could have caused counts.
     CheckReport relevant;

@@ -323,7 +323,7 @@ ReplayLine element_failure(const std::string& kind, const Simplex<D>& s,
   return r;
 }
 
-// Ids beyond the mesh are unreadable: they cannot name anything (SPEC section 7).
+// Ids beyond the mesh are unreadable: they cannot name anything.
 template <int D>
 void check_ranges(const Mesh<D>& m, const TraceLine<D>& t) {
   int slots = m.vertex_slots();
@@ -628,7 +628,8 @@ ReplayLine judge_line(const Mesh<D>& m, const TraceLine<D>& t, std::size_t mark,
     return trace_failure("op_shape", {}, why);
   if (std::find(known_ops().begin(), known_ops().end(), t.op) == known_ops().end()) {
     r.kind = "unknown_op";
-    r.message = "op \"" + t.op + "\" is not a SPEC name; checked as a generic re-tessellation";
+    r.message = "op \"" + t.op +
+                "\" is not an operation name revmesh knows; checked as a generic re-tessellation";
   }
   return r;
 }

@@ -1,4 +1,4 @@
-// Replay of a trace (SPEC section 8; docs/trace-format.md): validates, line by line, a
+// Replay of a trace (docs/trace-format.md): validates, line by line, a
 // sequence of operations written by revmesh or by any other implementation.
 //
 // For each line: parse it (anything malformed is "unreadable", exit 2); check that every

@@ -48,7 +48,7 @@ std::string sha256_hex(const std::string& bytes) {
 
 template <int D>
 std::string trace_line(const char* op, const Footprint<D>& fp, const Mesh<D>& m) {
-  // nlohmann::ordered_json keeps the SPEC's key order; doubles print in shortest
+  // nlohmann::ordered_json keeps the documented key order; doubles print in shortest
   // round-trip form.
   nlohmann::ordered_json j;
   j["op"] = op;

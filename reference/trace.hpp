@@ -1,4 +1,4 @@
-// Trace lines (SPEC section 8): one JSON object per operation, written from the
+// Trace lines (docs/trace-format.md): one JSON object per operation, written from the
 // operation's footprint, and the optional header line that ties a trace to the mesh it
 // starts from. Reading and validating traces is in replay (reference/replay.*).
 #pragma once

@@ -4,7 +4,7 @@
 # (fuzz_properties, seed 20261213, 300 cases each; one rare mutant gets 50,000 cases of
 # one property), and reports whether they caught the bug. A mutant that survives is a
 # hole in the properties. Usage: scripts/mutation-check.sh [WORKDIR]
-# (default build-mutation/)
+# (default build-mutation/); ONLY=TEXT runs only the mutants whose name contains TEXT.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 src=$(pwd)
@@ -39,6 +39,10 @@ caught=0
 missed=0
 try() {  # try NAME [FILTER CASES] : run the properties on the mutated tree, then restore it
   local name=$1
+  if [ -n "${ONLY:-}" ] && [[ "$name" != *"$ONLY"* ]]; then
+    git -C "$src" archive HEAD | tar xmf - -C "$tree"
+    return
+  fi
   if run_props "${2:-*}" "${3:-300}"; then
     echo "MISSED  $name"
     missed=$((missed + 1))
@@ -101,6 +105,8 @@ mutate reference/op3_contract.cpp \
     return Reason::link_condition;" \
   "      common(lk.edges, lg.edges) != ring_edges.size() || common(lk.triangles, lg.triangles) != 0)
     {}"
+# Survives (docs/testing.md): where the link condition refuses a contraction in these
+# meshes, the contraction would also invert a tet.
 try "3D contraction without the link condition"
 
 # Rare: the nested flips of a 3D insertion are where such an edge can arise, so this one

@@ -3,9 +3,9 @@
 // Three questions, each answered with a structured Report (no exceptions for invalid
 // or unreadable input; only truly exceptional conditions such as running out of memory
 // throw):
-//   check_mesh_file  — is this mesh file valid (I1-I3, SPEC section 3)?
+//   check_mesh_file  — is this mesh file valid (invariants I1-I3, docs/oracle.md)?
 //   check_operation  — is `after` a valid local remeshing of `before` (I1-I4)?
-//   replay_trace     — is every line of this trace valid (I1-I5, SPEC section 8)?
+//   replay_trace     — is every line of this trace valid (invariants I1-I5, docs/trace-format.md)?
 // The header uses only the standard library; link the CMake target revmesh::revmesh_remesh
 // (find_package(revmesh)) and include <revmesh/oracle.hpp>.
 #pragma once
@@ -66,7 +66,7 @@ struct PlainMesh {
 // measure and region boundary kept in both spaces, boundary vertices unmoved, local I3.
 Report check_operation(const PlainMesh& before, const PlainMesh& after);
 
-// Replays a trace (SPEC section 8, docs/trace-format.md) against a mesh file; with
+// Replays a trace (docs/trace-format.md) against a mesh file; with
 // reverse, also undoes every line and requires the start restored bit-for-bit.
 Report replay_trace(const std::string& mesh_path, const std::string& trace_path,
                     bool reverse = false);

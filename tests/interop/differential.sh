@@ -15,7 +15,7 @@
 #   PASS|FAIL CHAIN: dimension, elements, VALID|INVALID, violations (with ids), worst
 #   quality, min dihedral / min angle, domain equal|DIFFERENT|n/a
 #   SKIP CHAIN: a tool failed or is missing (not counted)
-#   UNSUPPORTED CHAIN: the tool wrote a file outside SPEC section 7 (e.g. high-order
+#   UNSUPPORTED CHAIN: the tool wrote a file in a format revmesh does not read (e.g. high-order
 #   elements, msh 2.0) and revmesh refused it with exit 2 (not counted)
 # FAIL means revmesh and the independent checker disagree (exit code, validity, orientation
 # or manifold counts), or revmesh cannot read a file of a supported format. An INVALID mesh
@@ -259,7 +259,7 @@ judge() {
   echo "$name|$file|$ref|$mout|$mref" >>"$TOP/measures.txt"
 }
 
-# unsupported CHAIN FILE WHY: revmesh must refuse FILE (outside SPEC section 7) with exit 2
+# unsupported CHAIN FILE WHY: revmesh must refuse FILE (a format revmesh does not read) with exit 2
 # and one stderr line naming it; reported, not counted, unless revmesh misbehaves.
 unsupported() {
   local name=$1 file=$2 why=$3 rc irc tag=${1//[^A-Za-z0-9_.-]/_}
@@ -385,14 +385,14 @@ for g in box sphere cylinder; do
     tool "gmsh>netgen $g optimize,refine" $PY netgen_improve.py $raw ng_${g}_optref optimize,refine &&
       judge "gmsh -3 $g > netgen OptimizeVolumeMesh,Refine" ng_${g}_optref.msh $raw
     [ $g = box ] && unsupported "gmsh -3 box > netgen OptimizeVolumeMesh > netgen Export \"Gmsh2 Format\"" \
-      ng_${g}_opt.netgen.msh "msh format 2.0 (SPEC: 2.2, 4.1)"
+      ng_${g}_opt.netgen.msh "msh format 2.0 (revmesh reads 2.2 and 4.1)"
   else
     echo "SKIP gmsh -3 $g > netgen: python3-netgen not installed"
   fi
 done
 # High-order output: gmsh -order 2 with the high-order optimizer writes 10-node tets.
 tool "gmsh3d box order2" gmsh -3 -order 2 -optimize_ho -clmax 0.5 -format msh22 "$HERE/box.geo" -o g3_box_o2.msh &&
-  unsupported "gmsh -3 box -order 2 -optimize_ho" g3_box_o2.msh "second-order elements (SPEC: linear triangles/tets)"
+  unsupported "gmsh -3 box -order 2 -optimize_ho" g3_box_o2.msh "second-order elements (revmesh reads linear triangles and tets)"
 
 # ---- TetGen -----------------------------------------------------------------------------
 mkdir -p tetgen && cd tetgen || exit 2

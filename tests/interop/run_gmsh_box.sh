@@ -5,7 +5,8 @@
 # any remeshing step and operations actually applied; final.vtu must be valid to the
 # independent checker in world space AND in material space, with exactly the input's
 # volume in material space; restored.vtu must equal the input bit-for-bit; and the trace
-# must replay cleanly, forwards and reversed.
+# must replay cleanly, forwards and reversed. Across the two runs every 3D operation,
+# boundary variants included, must be kept at least once.
 #   run_gmsh_box.sh REVMESH WORKDIR
 set -uo pipefail
 revmesh=$1
@@ -70,5 +71,25 @@ PY
   rc=$?
   verdict "$name: outputs" $rc "see above"
 done
+# Every 3D operation of the thesis is used: across the two runs, each kind is kept at least
+# once (summary.json counts the boundary variants apart) and its trace name appears.
+/usr/bin/python3 - out-twist out-stretch <<'PY'
+import sys, json, collections
+kept, lines = collections.Counter(), collections.Counter()
+for out in sys.argv[1:]:
+    for op, c in json.load(open(f"{out}/summary.json"))["operations"].items():
+        kept[op] += c["applied"]
+    for line in open(f"{out}.jsonl"):
+        lines[json.loads(line).get("op", "header")] += 1
+want = ["flip23", "flip32", "edge_removal", "multi_face_removal", "contraction",
+        "boundary_contraction", "insertion", "smoothing", "boundary_smoothing"]
+missing = [op for op in want if kept[op] == 0]
+missing += [f"trace op {op}" for op in want if "boundary" not in op and lines[op] == 0]
+print("kept: " + ", ".join(f"{op} {kept[op]}" for op in want + ["flip22", "flip44"]))
+if missing:
+    print("never used: " + ", ".join(missing))
+sys.exit(1 if missing else 0)
+PY
+verdict "every 3D operation kept at least once" $? "see above"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

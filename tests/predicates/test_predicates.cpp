@@ -92,7 +92,7 @@ int sign_of(double x) {
   return (x > 0) - (x < 0);
 }
 
-// ---- Canonical simplex: pins every sign convention (SPEC section 1). ----
+// ---- Canonical simplex: pins every sign convention (docs/predicates.md). ----
 
 const P3 O{0, 0, 0}, X{1, 0, 0}, Y{0, 1, 0}, Z{0, 0, 1};
 
