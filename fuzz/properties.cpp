@@ -1,7 +1,7 @@
 // Property-based tests (RapidCheck): the proof that the invariants hold.
 //
-// Each property states one clause of SPEC section 3 over random meshes, deformations and
-// settings (generators.hpp). The default test run executes them with a fixed seed
+// Each property states one clause of the invariants I1-I5 (docs/oracle.md) over random meshes,
+// deformations and settings (generators.hpp). The default test run executes them with a fixed seed
 // (RC_PARAMS set by CTest); `scripts/test.sh --fuzz` runs the long campaign.
 #include <gmpxx.h>
 #include <gtest/gtest.h>
@@ -160,7 +160,9 @@ void keep_invariants_and_undo() {
     RC_LOG() << medit_text(snapshot);
     RC_FAIL(std::string(kind_name(D, kind)) + ": " + v.what());
   }
-  RC_TAG(D, kind_name(D, kind), reason_name(why));
+  // A kept contraction of a boundary vertex is tagged apart: it is the rarer variant.
+  const bool boundary_kept = r.stats().of(Op::boundary_contraction).applied > 0;
+  RC_TAG(D, boundary_kept ? "boundary_contraction" : kind_name(D, kind), reason_name(why));
   std::string problem;
   if (!material_and_manifold_ok(m, problem, cfg.control_mesh)) {
     RC_LOG() << medit_text(snapshot);
@@ -390,6 +392,46 @@ RC_GTEST_PROP(Runs, SameSeedSameBytes, ()) {
   }
   RC_ASSERT(bytes[0] == bytes[1]);
   RC_TAG(o.deform, o.move);
+}
+
+// Revert to any step: --undo-to K ends with the mesh of the end of step K, written
+// byte-identical to the frame of step K, for random runs and random K (0: the input).
+RC_GTEST_PROP(Runs, UndoToStepKGivesTheFrameOfStepK, ()) {
+  RunOptions o;
+  const bool three = *rc::gen::arbitrary<bool>();
+  o.mesh = three ? "builtin:bar" : "builtin:rect";
+  o.deform = three ? *rc::gen::element<std::string>("twist", "stretch", "bend")
+                   : *rc::gen::element<std::string>("stretch", "compress", "bend");
+  o.amount = o.deform == "stretch"    ? 1.5
+             : o.deform == "compress" ? 0.7
+             : o.deform == "twist"    ? 180.0
+                                      : 60.0;
+  o.steps = *rc::gen::inRange(1, 16);
+  o.undo_to = *rc::gen::inRange(0, o.steps + 1);
+  o.move = *rc::gen::element<std::string>("all", "boundary");
+  o.threshold = three ? *rc::gen::element(20.0, 45.0) : *rc::gen::element(0.4, 0.6);
+  o.frames = "all";
+  o.quiet = true;
+  const auto dir =
+      std::filesystem::path(REVMESH_BINARY_DIR) / "fuzz_undo_to" / std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  o.out = dir.string();
+  const int code = run_driver(o).exit_code;
+  RC_ASSERT(code == 0 || code == 4);
+  auto bytes = [](const std::filesystem::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  char frame[64];
+  std::snprintf(frame, sizeof frame, "frames/step_%05d.vtu", *o.undo_to);
+  const std::string restored = bytes(dir / "restored.vtu");
+  RC_ASSERT(!restored.empty());
+  RC_ASSERT(restored == bytes(dir / frame));
+  RC_TAG(three ? 3 : 2, *o.undo_to == 0         ? "K = 0"
+                        : *o.undo_to == o.steps ? "K = steps"
+                                                : "0 < K < steps");
 }
 
 // ---- predicates ---------------------------------------------------------------------

@@ -18,8 +18,16 @@ target_compile_definitions(revmesh PRIVATE REVMESH_SOURCE_DIR="${PROJECT_SOURCE_
 target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
+# revmesh_version() and revmesh_commit() (commands.hpp): generated at every build from the
+# project version and the git commit (cmake/version_info.cmake), rewritten only on change.
+set(revmesh_version_cpp ${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp)
+add_custom_target(revmesh_version_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${revmesh_version_cpp}
+    -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/version_info.cmake
+  BYPRODUCTS ${revmesh_version_cpp} VERBATIM)
+
 # The remesher: journal-driven operations, passes, deformations, the run driver.
-add_library(revmesh_remesh remesher.cpp passes.cpp op_flip.cpp op_contract.cpp op_insert.cpp
+add_library(revmesh_remesh ${revmesh_version_cpp} remesher.cpp passes.cpp op_flip.cpp op_contract.cpp op_insert.cpp
   op_smooth.cpp op_boundary_smooth.cpp op3_flip.cpp op3_flip22.cpp op3_split.cpp op3_face_removal.cpp op3_contract.cpp op3_insert.cpp deform.cpp trace.cpp run.cpp replay.cpp
   reports.cpp oracle.cpp)
 target_link_libraries(revmesh_remesh PUBLIC revmesh_invariants revmesh_core PRIVATE nlohmann_json::nlohmann_json
@@ -28,6 +36,7 @@ target_link_libraries(revmesh_remesh PUBLIC revmesh_invariants revmesh_core PRIV
 target_include_directories(revmesh_remesh PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(revmesh_remesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_dependencies(revmesh_remesh revmesh_version_info)
 target_link_libraries(revmesh PRIVATE revmesh_remesh)
 
 # Random valid meshes for property tests (mesh_generators.hpp): the Python module's

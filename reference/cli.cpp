@@ -11,6 +11,14 @@ int main(int argc, char** argv) {
   using namespace revmesh;
   CLI::App app{"revmesh: verified local remeshing of triangle and tetrahedral meshes"};
   app.require_subcommand(1);
+  const std::string version =
+      std::string("revmesh ") + revmesh_version() + " (commit " + revmesh_commit() + ")";
+  app.set_version_flag("--version", version);
+  // Alone, --version must not need a subcommand (CLI11 checks that first).
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::cout << version << "\n";
+    return kExitOk;
+  }
 
   CheckArgs check;
   auto* c = app.add_subcommand("check", "validate a mesh against invariants I1-I3");
@@ -47,6 +55,9 @@ int main(int argc, char** argv) {
   r->add_option("--amount", run.amount,
                 "factor (stretch 1.5, compress 0.66) or angle in degrees (twist 180, bend 90)");
   r->add_option("--steps", run.steps, "number of deformation steps (default 100)");
+  r->add_flag("--there-and-back", run.there_and_back,
+              "deform forward over the first half of the steps and back to the start over "
+              "the second (thesis 5.2.5)");
   r->add_option("--move", run.move,
                 "vertices the deformation drives: boundary (default; the thesis's set-up, "
                 "interior vertices move only by smoothing) or all")
@@ -55,6 +66,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"quality", "dirichlet"}));
   r->add_option("--dirichlet-reference", run.dirichlet_reference, "regular (default) or rest")
       ->check(CLI::IsMember({"regular", "rest"}));
+  r->add_option("--dirichlet-form", run.dirichlet_form,
+                "squared (default: ||J||^2 + ||J^-1||^2 - 2d, 0 for a perfect element) or thesis "
+                "(its eq. 3.3 as written: unsquared norms, minus 2d)")
+      ->check(CLI::IsMember({"squared", "thesis"}));
   r->add_option("--tet-harmonic", run.tet_harmonic,
                 "inverse-square (Stellar, default) or plain (the thesis's code)")
       ->check(CLI::IsMember({"inverse-square", "plain"}));
@@ -66,7 +81,15 @@ int main(int argc, char** argv) {
   r->add_flag("--no-control-mesh", run.no_control_mesh,
               "do not require material validity (thesis 5.2.4)");
   r->add_flag("--undo", run.undo, "undo everything at the end and compare with the input");
-  r->add_option("--trace", run.trace, "write every operation as JSON Lines (SPEC section 8)");
+  r->add_option("--undo-to", run.undo_to,
+                "undo the journal back to the end of step K at the end (0: the input) and write "
+                "it as DIR/restored.*, byte-identical to the frame of step K");
+  r->add_option("--max-substeps", run.max_substeps,
+                "step recovery: a step that ends with inverted elements is undone and done "
+                "again in halves, in at most this many pieces (default 8; 1: off)");
+  r->add_flag("--substep-above", run.substep_above,
+              "step recovery also for steps that end above the threshold");
+  r->add_option("--trace", run.trace, "write every operation as JSON Lines (docs/trace-format.md)");
   r->add_flag("--view", run.view,
               "also write DIR/view.html, the trace viewer of the run (trace: --trace, else "
               "DIR/trace.jsonl)");
@@ -89,14 +112,16 @@ int main(int argc, char** argv) {
   auto* x = app.add_subcommand("experiment", "re-run one of the thesis's experiments");
   x->add_option("name", experiment,
                 "2d-stretch | 2d-compress | 2d-threshold | 3d-twist-threshold | "
-                "3d-twist-timesteps | 3d-stretch-threshold | 3d-control-mesh")
+                "3d-twist-timesteps | 3d-stretch-threshold | 3d-control-mesh | "
+                "3d-twist-angles | 3d-stretch-timesteps | 3d-stretch-factors | 3d-reverse | "
+                "3d-pass-timings")
       ->required();
   x->add_option("--out", experiment_out, "output directory (default out/NAME)");
 
   ReplayArgs replay;
   auto* p = app.add_subcommand("replay", "validate a trace of operations line by line (I1-I5)");
   p->add_option("--mesh", replay.mesh, "the mesh the trace starts from")->required();
-  p->add_option("--trace", replay.trace, "JSON Lines trace (SPEC section 8)")->required();
+  p->add_option("--trace", replay.trace, "JSON Lines trace (docs/trace-format.md)")->required();
   p->add_flag("--reverse", replay.reverse,
               "undo every line at the end and compare with the start bit-for-bit");
   p->add_flag("--json", replay.json, "machine-readable report");

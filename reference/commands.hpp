@@ -1,6 +1,7 @@
-// The revmesh subcommands. Each returns the process exit code (SPEC section 6):
+// The revmesh subcommands. Each returns the process exit code (README, "The command"):
 // 0 ok, 1 invalid mesh / failed check, 2 bad usage or unreadable input, 3 an invariant
-// violated inside revmesh, 4 a step ended with inverted world elements.
+// violated inside revmesh, 4 a step ended with inverted world elements, 130 interrupted
+// (SIGINT / SIGTERM: the run stopped after a whole step and wrote its outputs).
 #pragma once
 
 #include <optional>
@@ -9,7 +10,19 @@
 
 namespace revmesh {
 
-enum ExitCode { kExitOk = 0, kExitInvalid = 1, kExitUsage = 2, kExitBug = 3, kExitInverted = 4 };
+enum ExitCode {
+  kExitOk = 0,
+  kExitInvalid = 1,
+  kExitUsage = 2,
+  kExitBug = 3,
+  kExitInverted = 4,
+  kExitInterrupted = 130
+};
+
+// The version and the source commit revmesh was built from ("unknown" outside git; with
+// "-dirty" when the tree had uncommitted changes), for --version and summary.json.
+const char* revmesh_version();
+const char* revmesh_commit();
 
 struct CheckArgs {
   std::string mesh;

@@ -9,6 +9,16 @@
 //   3d-stretch-threshold 5.2.3.1: the bar stretched to 1.7x in 300 steps, d_max = 30,
 //                        35, 40 (figure 5.10)
 //   3d-control-mesh      5.2.4: the half turn with and without the control mesh (5.13)
+//   3d-twist-angles      5.2.2.3: 90, 180, 270, 360 degrees at 0.5 degrees a step,
+//                        d_max 50 (figure 5.8)
+//   3d-stretch-timesteps 5.2.3.2: the stretch to 1.7x in 10 ... 1000 steps, d_max 35
+//                        and 40 (figure 5.11)
+//   3d-stretch-factors   5.2.3.3: stretches of 1.5 ... 2.0 in the steps of table 5.1,
+//                        d_max 40 (figure 5.12)
+//   3d-reverse           5.2.5: the half turn and back in one run (--there-and-back),
+//                        with --undo; the start is written as DIR/input.vtu
+//   3d-pass-timings      5.2.1: the time of each pass, in the half turn at d_max 45 and
+//                        the stretch to 1.7x at d_max 40
 // Each run writes what `revmesh run` writes; then scripts/plot_experiment.py (2D) or
 // scripts/plot_experiment3d.py (3D), if /usr/bin/python3 with matplotlib is there, draws
 // the PNG figures.
@@ -17,6 +27,7 @@
 #include <iostream>
 
 #include "reference/commands.hpp"
+#include "reference/generate.hpp"
 #include "reference/io.hpp"
 #include "reference/run.hpp"
 
@@ -109,10 +120,38 @@ int cmd_experiment(const std::string& name, const std::string& out_arg) {
     RunOptions free = thesis_3d("twist", 180, 360, 45, out + "/no-control");
     free.no_control_mesh = true;
     runs.push_back(free);
+  } else if (name == "3d-twist-angles") {
+    for (int a : {90, 180, 270, 360})
+      runs.push_back(thesis_3d("twist", a, 2 * a, 50, out + "/a" + std::to_string(a)));
+  } else if (name == "3d-stretch-timesteps") {
+    for (int d : {35, 40})
+      for (int n : {10, 25, 50, 100, 200, 300, 500, 1000})
+        runs.push_back(thesis_3d("stretch", 1.7, n, d,
+                                 out + "/d" + std::to_string(d) + "-s" + std::to_string(n)));
+  } else if (name == "3d-stretch-factors") {
+    // Table 5.1: more steps for a larger stretch, about the same stretch per step.
+    const std::pair<int, int> table[] = {{150, 265}, {160, 283}, {170, 300},
+                                         {180, 318}, {190, 335}, {200, 353}};
+    for (const auto& [f, n] : table)
+      runs.push_back(thesis_3d("stretch", f / 100.0, n, 40, out + "/f" + std::to_string(f)));
+  } else if (name == "3d-reverse") {
+    RunOptions o = thesis_3d("twist", 180, 720, 45, out + "/there-and-back");
+    o.there_and_back = true;  // 360 steps forward, 360 back
+    o.undo = true;
+    runs.push_back(o);
+    std::filesystem::create_directories(out);
+    io::write_mesh(out + "/input.vtu", generate_box(BoxOptions{}));
+  } else if (name == "3d-pass-timings") {
+    // The two jobs of this page (with every vertex driven, the half turn never reaches
+    // d_max 45: nothing to time).
+    runs.push_back(thesis_3d("twist", 180, 360, 45, out + "/twist"));
+    runs.push_back(thesis_3d("stretch", 1.7, 300, 40, out + "/stretch"));
   } else {
     print_error("unknown experiment '" + name +
                 "' (2d-stretch, 2d-compress, 2d-threshold, 3d-twist-threshold, "
-                "3d-twist-timesteps, 3d-stretch-threshold, 3d-control-mesh)");
+                "3d-twist-timesteps, 3d-stretch-threshold, 3d-control-mesh, "
+                "3d-twist-angles, 3d-stretch-timesteps, 3d-stretch-factors, 3d-reverse, "
+                "3d-pass-timings)");
     return kExitUsage;
   }
   for (const auto& o : runs) {

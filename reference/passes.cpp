@@ -3,6 +3,7 @@
 // and gathers the elements each kept operation creates or changes. Ids in A may go
 // stale when elements disappear; every pass skips dead ones.
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 
 #include "reference/remesher.hpp"
@@ -151,17 +152,25 @@ template <int D>
 void Remesher<D>::improve_element(EId t) {
   std::vector<EId> A = {t};
   auto done = [&] { return A.empty() || !is_bad_goodness(worst_goodness(A)); };
+  // Runs one pass and adds its time to pass_seconds_ (thesis 5.2.1).
+  auto timed = [&](Pass p, auto&& pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    pass();
+    pass_seconds_[static_cast<int>(p)] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   for (int it = 0; it < cfg_.iterations; ++it) {
     for (int round = 0; round < cfg_.max_topological_rounds; ++round) {
-      const bool changed = topological_pass(A);
+      bool changed = false;
+      timed(Pass::topological, [&] { changed = topological_pass(A); });
       if (done()) return;
       if (!changed) break;
     }
-    contraction_pass(A);
+    timed(Pass::contraction, [&] { contraction_pass(A); });
     if (done()) return;
-    insertion_pass(A);
+    timed(Pass::insertion, [&] { insertion_pass(A); });
     if (done()) return;
-    smoothing_pass(A);
+    timed(Pass::smoothing, [&] { smoothing_pass(A); });
     if (done()) return;
   }
 }

@@ -39,12 +39,22 @@ Eigen::Matrix<double, D, D> regular_edge_matrix() {
   return R;
 }
 
+// The energy from the squared Frobenius norms of J and J^-1, in the chosen form.
 template <int D>
-double symmetric_dirichlet(const Eigen::Matrix<double, D, D>& J) {
+double energy_of(double j2, double jinv2, DirichletForm form) {
+  if (form == DirichletForm::thesis) {
+    const double e = std::sqrt(j2) + std::sqrt(jinv2) - 2.0 * D;
+    return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+  }
+  const double e = j2 + jinv2 - 2.0 * D;
+  return std::isfinite(e) ? std::max(e, 0.0) : std::numeric_limits<double>::infinity();
+}
+
+template <int D>
+double symmetric_dirichlet(const Eigen::Matrix<double, D, D>& J, DirichletForm form) {
   const double det = J.determinant();
   if (!(det > 0)) return std::numeric_limits<double>::infinity();
-  const double e = J.squaredNorm() + J.inverse().squaredNorm() - 2.0 * D;
-  return std::isfinite(e) ? std::max(e, 0.0) : std::numeric_limits<double>::infinity();
+  return energy_of<D>(J.squaredNorm(), J.inverse().squaredNorm(), form);
 }
 }  // namespace
 
@@ -76,11 +86,12 @@ double tet_quality(const double* a, const double* b, const double* c, const doub
 }
 
 template <int D>
-double dirichlet_energy(const double* const* element, const double* const* reference) {
+double dirichlet_energy(const double* const* element, const double* const* reference,
+                        DirichletForm form) {
   const auto E = edge_matrix<D>(element);
   const auto R = edge_matrix<D>(reference);
   if (!(R.determinant() > 0)) return std::numeric_limits<double>::infinity();
-  return symmetric_dirichlet<D>(E * R.inverse());
+  return symmetric_dirichlet<D>(E * R.inverse(), form);
 }
 
 // The reference is the regular simplex with the element's own measure, s R1 with R1 the
@@ -90,7 +101,7 @@ double dirichlet_energy(const double* const* element, const double* const* refer
 // R1^-1 is a constant; adj E is made of cross products (no general inverse needed). The
 // energy is evaluated several times per candidate element, so this is on the hot path.
 template <int D>
-double dirichlet_energy_regular(const double* const* element) {
+double dirichlet_energy_regular(const double* const* element, DirichletForm form) {
   const auto E = edge_matrix<D>(element);
   const double det = E.determinant();
   if (!(det > 0)) return std::numeric_limits<double>::infinity();
@@ -108,15 +119,14 @@ double dirichlet_energy_regular(const double* const* element) {
   }
   const double ratio = det / R1_det;
   const double s2 = D == 2 ? ratio : std::cbrt(ratio) * std::cbrt(ratio);  // s^2
-  const double e =
-      (E * R1_inverse).squaredNorm() / s2 + s2 * (R1 * adj).squaredNorm() / (det * det) - 2.0 * D;
-  return std::isfinite(e) ? std::max(e, 0.0) : std::numeric_limits<double>::infinity();
+  return energy_of<D>((E * R1_inverse).squaredNorm() / s2,
+                      s2 * (R1 * adj).squaredNorm() / (det * det), form);
 }
 
-template double dirichlet_energy<2>(const double* const*, const double* const*);
-template double dirichlet_energy<3>(const double* const*, const double* const*);
-template double dirichlet_energy_regular<2>(const double* const*);
-template double dirichlet_energy_regular<3>(const double* const*);
+template double dirichlet_energy<2>(const double* const*, const double* const*, DirichletForm);
+template double dirichlet_energy<3>(const double* const*, const double* const*, DirichletForm);
+template double dirichlet_energy_regular<2>(const double* const*, DirichletForm);
+template double dirichlet_energy_regular<3>(const double* const*, DirichletForm);
 
 double min_angle_degrees(const double* a, const double* b, const double* c) {
   const double* p[3] = {a, b, c};
@@ -161,7 +171,9 @@ double min_dihedral_degrees(const double* a, const double* b, const double* c, c
 template <int D>
 std::string Measure<D>::name() const {
   if (config_.metric == Metric::dirichlet)
-    return config_.reference == DirichletReference::rest ? "dirichlet-rest" : "dirichlet";
+    return std::string(config_.reference == DirichletReference::rest ? "dirichlet-rest"
+                                                                     : "dirichlet") +
+           (config_.form == DirichletForm::thesis ? "-thesis" : "");
   if (D == 2) return "quality";
   return config_.harmonic == TetHarmonic::plain ? "quality-plain-harmonic" : "quality";
 }
@@ -173,9 +185,9 @@ double Measure<D>::evaluate(const double* const* w, const double* const* mat) co
     if (o <= 0) return std::numeric_limits<double>::infinity();
     if (config_.reference == DirichletReference::rest) {
       if (pred::orient<D>(mat) <= 0) return std::numeric_limits<double>::infinity();
-      return dirichlet_energy<D>(w, mat);
+      return dirichlet_energy<D>(w, mat, config_.form);
     }
-    return dirichlet_energy_regular<D>(w);
+    return dirichlet_energy_regular<D>(w, config_.form);
   }
   double q;
   if constexpr (D == 2)

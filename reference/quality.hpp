@@ -1,4 +1,4 @@
-// Element quality measures (SPEC section 2), evaluated on one space's coordinates.
+// Element quality measures (docs/architecture.md, "Quality"), evaluated on one space's coordinates.
 //
 // Two kinds of numbers: a *quality* q (higher is better, 1 for the regular simplex,
 // 0 degenerate, < 0 inverted) and an *energy* E (lower is better, 0 for no distortion,
@@ -24,14 +24,20 @@ double triangle_quality(const double* a, const double* b, const double* c);  // 
 enum class TetHarmonic { inverse_square, plain };
 double tet_quality(const double* a, const double* b, const double* c, const double* d,
                    TetHarmonic h = TetHarmonic::inverse_square);
-// Symmetric Dirichlet energy ||J||_F^2 + ||J^-1||_F^2 - 2D of the affine map taking
-// `reference` to `element` (both D+1 points). +inf if det J <= 0 (in doubles; callers
-// also apply the exact orientation).
+// The form of the symmetric Dirichlet energy: `squared`, ||J||_F^2 + ||J^-1||_F^2 - 2D
+// (0 exactly for J = I; the default), or `thesis`, the thesis's eq. 3.3 as written,
+// ||J||_F + ||J^-1||_F - 2D (unsquared norms; 2 sqrt(D) - 2D < 0 for J = I), so that
+// thresholds compare with the thesis's figures.
+enum class DirichletForm { squared, thesis };
+// Symmetric Dirichlet energy of the affine map taking `reference` to `element` (both D+1
+// points). +inf if det J <= 0 (in doubles; callers also apply the exact orientation).
 template <int D>
-double dirichlet_energy(const double* const* element, const double* const* reference);
+double dirichlet_energy(const double* const* element, const double* const* reference,
+                        DirichletForm form = DirichletForm::squared);
 // The regular simplex with the same (absolute) measure as the element.
 template <int D>
-double dirichlet_energy_regular(const double* const* element);
+double dirichlet_energy_regular(const double* const* element,
+                                DirichletForm form = DirichletForm::squared);
 // Smallest angle of a triangle / smallest dihedral angle of a tetrahedron, in degrees.
 double min_angle_degrees(const double* a, const double* b, const double* c);
 double min_dihedral_degrees(const double* a, const double* b, const double* c, const double* d);
@@ -43,6 +49,7 @@ struct MeasureConfig {
   Metric metric = Metric::quality;
   TetHarmonic harmonic = TetHarmonic::inverse_square;
   DirichletReference reference = DirichletReference::regular;
+  DirichletForm form = DirichletForm::squared;
 };
 
 // The selected measure of a mesh's elements, in world space unless told otherwise.

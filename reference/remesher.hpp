@@ -274,6 +274,14 @@ class Remesher {
   double worst_goodness(const std::vector<EId>& A) const;
   bool is_bad_goodness(double g) const;
   const RemeshStats& stats() const { return stats_; }
+  // Puts back counts taken earlier: the run's step recovery, after undoing a step through
+  // the journal, so that the counts describe the history that was kept.
+  void restore_stats(const RemeshStats& s) { stats_ = s; }
+  // Wall-clock seconds spent in each pass of Algorithm 9 (improve_element), nested work
+  // counted in the pass that ran it; not part of the stats (time is not deterministic).
+  const std::array<double, static_cast<int>(Pass::count)>& pass_seconds() const {
+    return pass_seconds_;
+  }
   const Measure<D>& measure() const { return measure_; }
   const RemeshConfig& config() const { return cfg_; }
   // Where the deformation puts vertex v if its material position were `material` (at the
@@ -333,6 +341,7 @@ class Remesher {
   Observer observer_;
   DrivenWorld driven_world_;
   RemeshStats stats_;
+  std::array<double, static_cast<int>(Pass::count)> pass_seconds_{};
   RejectionMemory memory_;
   bool remembering_ = false;
   struct RecallCheck {

@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -27,6 +29,46 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// SIGINT / SIGTERM during a run: the signal's number, read after each step. The handler
+// only records it (and restores the default, so that a second one stops at once).
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+  std::signal(sig, SIG_DFL);
+}
+// The handlers, installed for the lifetime of one run.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    int_ = std::signal(SIGINT, on_stop_signal);
+    term_ = std::signal(SIGTERM, on_stop_signal);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, int_ == SIG_ERR ? SIG_DFL : int_);
+    std::signal(SIGTERM, term_ == SIG_ERR ? SIG_DFL : term_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  void (*int_)(int) = SIG_DFL;
+  void (*term_)(int) = SIG_DFL;
+};
+
+std::string duration_text(double s) {
+  char buf[32];
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s) / 60,
+                  static_cast<int>(s) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s) / 3600,
+                  static_cast<int>(s) / 60 % 60);
+  return buf;
 }
 
 // Thrown for bad usage or input discovered after parsing (exit 2).
@@ -64,7 +106,7 @@ class Driver {
     // The deformation drives the boundary (and, with --move all, every vertex): a vertex
     // that remeshing moves in material space is where the deformation puts it.
     remesher_.set_driven_world([this](VId v, const Point<D>& material) {
-      return phi_.of_vertex(v, material, static_cast<double>(step_) / o_.steps);
+      return phi_.of_vertex(v, material, deformation_time(time_));
     });
   }
 
@@ -77,6 +119,7 @@ class Driver {
     c.reference =
         o_.dirichlet_reference == "rest" ? DirichletReference::rest : DirichletReference::regular;
     c.harmonic = o_.tet_harmonic == "plain" ? TetHarmonic::plain : TetHarmonic::inverse_square;
+    c.form = o_.dirichlet_form == "thesis" ? DirichletForm::thesis : DirichletForm::squared;
     return c;
   }
   RemeshConfig remesh_config() const {
@@ -92,6 +135,11 @@ class Driver {
     return c;
   }
   double amount() const { return *o_.amount; }
+  // The deformation's own time at run time t: t, or with --there-and-back forward over
+  // the first half of the run and back over the second (thesis 5.2.5).
+  double deformation_time(double t) const {
+    return o_.there_and_back ? (t <= 0.5 ? 2 * t : 2 - 2 * t) : t;
+  }
 
   // Trace lines: one per piece of each kept operation (Remesher::Observer).
   typename Remesher<D>::Observer tracer() {
@@ -103,15 +151,25 @@ class Driver {
               for (const auto& line : pieces) trace_ << line << "\n";
             }};
   }
-  void deform_step(int k);
+  // What one step (or piece of a step) came to.
+  struct StepEnd {
+    QualitySummary deformed, remeshed;  // after its deformation, after its remeshing
+    bool injective = true;
+    int pieces = 0;  // the pieces the step was done in (1: no recovery)
+  };
+  void deform_to(double t);
   QualitySummary evaluate(typename Remesher<D>::BadList* bad) const;
+  bool advance(int k, double t, StepEnd& end);
+  bool step_piece(int k, double t0, double t1, int split, StepEnd& end);
   bool check_step(int k, std::size_t remesh_begin, bool& injective);
   void stats_row(int k, const char* phase, const QualitySummary& st, std::int64_t applied,
-                 std::int64_t rejected, double seconds);
+                 std::int64_t rejected, double seconds, int substeps);
   io::RawMesh frame_mesh() const;
   void write_frame(int k);
-  void write_outputs(const RunOutcome& out, double wall);
+  void write_outputs(const RunOutcome& out, double wall, const char* status);
+  void write_summary(const RunOutcome& out, double wall, const char* status);
   bool frame_wanted(int k) const;
+  void progress(int k, const QualitySummary& st, double elapsed) const;
 
   RunOptions o_;
   // The input as read: all that --undo needs to compare with (the mesh built from it is a
@@ -122,27 +180,30 @@ class Driver {
   Remesher<D> remesher_;
   Deformation<D> phi_;
   pred::ExactMeasure material_measure_;
-  std::ostringstream trace_, stats_;
+  std::ostringstream trace_;
+  std::ofstream stats_;  // out/stats.csv, appended and flushed after every step
   std::vector<std::pair<int, std::string>> frames_;
   QualitySummary initial_, final_;
   std::int64_t steps_done_ = 0;
   std::string error_;
-  std::vector<std::uint8_t> boundary_;  // boundary vertex flags, for --move boundary
-  int step_ = 0;                        // the step being deformed and remeshed
-  std::int64_t refined_ = 0;            // edges split by the boundary refinement pass
+  std::vector<std::uint8_t> boundary_;   // boundary vertex flags, for --move boundary
+  double time_ = 0;                      // the deformation's time, in [0, 1]
+  std::vector<std::size_t> step_marks_;  // journal mark at the end of step k (0: the start)
+  double deform_seconds_ = 0, remesh_seconds_ = 0;  // this step's, all its pieces
+  std::int64_t refined_ = 0;                        // edges split by the boundary refinement pass
 };
 
+// Moves the driven vertices to the deformation at time t (journaled).
 template <int D>
-void Driver<D>::deform_step(int k) {
-  step_ = k;
-  const double t = static_cast<double>(k) / o_.steps;
+void Driver<D>::deform_to(double t) {
+  time_ = t;
   const std::size_t begin = m_.mark();
   const bool boundary_only = o_.move == "boundary";
   if (boundary_only) boundary_ = m_.boundary_vertex_flags();
   for (VId v = 0; v < m_.vertex_slots(); ++v) {
     if (!m_.vertex_alive(v) || m_.incident(v).empty()) continue;
     if (boundary_only && !boundary_[v]) continue;
-    const Point<D> w = phi_.of_vertex(v, m_.material(v), t);
+    const Point<D> w = phi_.of_vertex(v, m_.material(v), deformation_time(t));
     if (w != m_.world(v)) m_.set_world(v, w);
   }
   if (!o_.trace.empty() && m_.mark() > begin)
@@ -245,12 +306,73 @@ bool Driver<D>::check_step(int k, std::size_t remesh_begin, bool& injective) {
 
 template <int D>
 void Driver<D>::stats_row(int k, const char* phase, const QualitySummary& st, std::int64_t applied,
-                          std::int64_t rejected, double seconds) {
+                          std::int64_t rejected, double seconds, int substeps) {
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.6f", seconds);
   stats_ << k << "," << phase << "," << number(st.worst) << "," << number(st.mean) << ","
          << st.elements << "," << st.vertices << "," << st.nonpositive << "," << applied << ","
-         << rejected << "," << secs << "\n";
+         << rejected << "," << substeps << "," << secs << "\n";
+}
+
+// Deforms to time t and remeshes (one step, or one piece of a step). False on a revmesh
+// bug (error_ set).
+template <int D>
+bool Driver<D>::advance(int k, double t, StepEnd& end) {
+  auto t0 = Clock::now();
+  deform_to(t);
+  typename Remesher<D>::BadList bad;
+  end.deformed = evaluate(&bad);
+  deform_seconds_ += seconds_since(t0);
+  t0 = Clock::now();
+  const std::size_t remesh_begin = m_.mark();
+  try {
+    if (!bad.empty()) remesher_.remesh_step(std::move(bad));
+  } catch (const InvariantViolation& e) {
+    error_ = "step " + std::to_string(k) + ": " + e.what();
+    return false;
+  }
+  end.injective = true;
+  if (!check_step(k, remesh_begin, end.injective)) return false;
+  // Nothing changed if nothing was kept: the figures after the deformation stand.
+  end.remeshed = m_.mark() == remesh_begin ? end.deformed : evaluate(nullptr);
+  remesh_seconds_ += seconds_since(t0);
+  return true;
+}
+
+// Step recovery. The piece of step k from time t0 to t1 (split: the number of pieces of
+// this size in the step). If it ends with inverted world elements (or, with
+// --substep-above, above the threshold), and halving stays within --max-substeps, it is
+// undone through the journal (the mesh, the trace and the operation counts return to
+// where the piece began) and done again as its two halves. The deformation is a function
+// of time, so a half-step is well defined. `end` gets the last piece's figures and the
+// number of pieces.
+template <int D>
+bool Driver<D>::step_piece(int k, double t0, double t1, int split, StepEnd& end) {
+  const std::size_t mark = m_.mark();
+  const std::streamoff trace_before = trace_.tellp();
+  const RemeshStats stats_before = remesher_.stats();
+  StepEnd piece;
+  if (!advance(k, t1, piece)) return false;
+  if (split == 1) end.deformed = piece.deformed;  // the step as first done, for stats.csv
+  const bool above =
+      remesher_.is_bad_goodness(measure_.goodness_of(piece.remeshed.worst)) && o_.substep_above;
+  if ((!piece.injective || above) && 2 * split <= o_.max_substeps) {
+    m_.undo_to(mark);
+    if (!o_.trace.empty()) {  // drop the piece's trace lines (rare: copying is fine)
+      std::string kept = trace_.str();
+      kept.resize(static_cast<std::size_t>(trace_before));
+      trace_.str(kept);
+      trace_.seekp(0, std::ios::end);
+    }
+    remesher_.restore_stats(stats_before);
+    time_ = t0;
+    const double mid = t0 + (t1 - t0) / 2;
+    return step_piece(k, t0, mid, 2 * split, end) && step_piece(k, mid, t1, 2 * split, end);
+  }
+  end.remeshed = piece.remeshed;
+  end.injective = piece.injective;
+  ++end.pieces;
+  return true;
 }
 
 template <int D>
@@ -328,43 +450,51 @@ RunOutcome Driver<D>::run() {
     }
   }
   material_measure_ = total_measure(m_, Space::material);
-  stats_ << "step,phase,worst,mean,elements,vertices,inverted,ops_applied,ops_rejected,seconds\n";
-  initial_ = summarize(m_, measure_);
+  // stats.csv grows a step at a time and summary.json says "running" until the end: a
+  // run stopped by anything records what it did up to its last whole step.
+  stats_.open(o_.out + "/stats.csv", std::ios::out | std::ios::trunc);
+  if (!stats_) throw io::IoError(o_.out + "/stats.csv: cannot write");
+  stats_ << "step,phase,worst,mean,elements,vertices,inverted,ops_applied,ops_rejected,substeps,"
+            "seconds\n";
+  stats_.flush();
+  initial_ = final_ = summarize(m_, measure_);
+  write_summary(out, seconds_since(t_start), "running");
   if (frame_wanted(0)) write_frame(0);
+  step_marks_.push_back(m_.mark());
+  const StopSignals signals;
   auto last_progress = Clock::now();
   for (int k = 1; k <= o_.steps; ++k) {
-    auto t0 = Clock::now();
-    deform_step(k);
-    typename Remesher<D>::BadList bad;
-    const QualitySummary deformed = evaluate(&bad);
-    stats_row(k, "deformed", deformed, 0, 0, seconds_since(t0));
-    t0 = Clock::now();
     const auto applied0 = remesher_.stats().applied(), rejected0 = remesher_.stats().rejected();
-    const std::size_t remesh_begin = m_.mark();
-    try {
-      if (!bad.empty()) remesher_.remesh_step(std::move(bad));
-    } catch (const InvariantViolation& e) {
-      error_ = "step " + std::to_string(k) + ": " + e.what();
-    }
-    bool injective = true;
-    if (error_.empty()) check_step(k, remesh_begin, injective);
-    // Nothing changed if nothing was kept: the figures after the deformation stand.
-    const QualitySummary st = m_.mark() == remesh_begin ? deformed : evaluate(nullptr);
-    stats_row(k, "remeshed", st, remesher_.stats().applied() - applied0,
-              remesher_.stats().rejected() - rejected0, seconds_since(t0));
-    if (!error_.empty()) {
+    deform_seconds_ = remesh_seconds_ = 0;
+    StepEnd end;
+    const bool sound = step_piece(k, static_cast<double>(k - 1) / o_.steps,
+                                  static_cast<double>(k) / o_.steps, 1, end);
+    // One row per phase and step: the deformation as first done; the remeshed mesh at the
+    // end of the step (after all its pieces, if it was recovered).
+    stats_row(k, "deformed", end.deformed, 0, 0, deform_seconds_, end.pieces);
+    stats_row(k, "remeshed", sound ? end.remeshed : end.deformed,
+              remesher_.stats().applied() - applied0, remesher_.stats().rejected() - rejected0,
+              remesh_seconds_, end.pieces);
+    stats_.flush();
+    if (!sound) {
       out.exit_code = kExitBug;
       break;
     }
-    if (!injective) ++out.steps_with_inverted;
+    if (!end.injective) ++out.steps_with_inverted;
+    if (end.injective && end.pieces > 1) ++out.steps_recovered;
     if (frame_wanted(k)) write_frame(k);
     steps_done_ = k;
-    if (!o_.undo && o_.trace.empty()) m_.clear_journal();  // no history wanted
-    if (!o_.quiet && seconds_since(last_progress) > 1.0) {
-      std::cerr << "step " << k << "/" << o_.steps << ": worst " << number(st.worst) << ", "
-                << st.elements << " elements, " << st.nonpositive << " inverted, "
-                << remesher_.stats().applied() << " operations kept\n";
+    // Without --undo, --undo-to or a trace no history is wanted; step recovery needs only
+    // the current step's.
+    if (!o_.undo && !o_.undo_to && o_.trace.empty()) m_.clear_journal();
+    step_marks_.push_back(m_.mark());
+    if (!o_.quiet && (seconds_since(last_progress) > 1.0 || g_stop_signal)) {
+      progress(k, end.remeshed, seconds_since(t_start));
       last_progress = Clock::now();
+    }
+    if (g_stop_signal) {
+      out.interrupted = true;
+      break;
     }
   }
   final_ = summarize(m_, measure_);
@@ -382,12 +512,27 @@ RunOutcome Driver<D>::run() {
       error_ = "undo did not restore the input bit-for-bit: " + m_.first_difference(input);
       out.exit_code = kExitBug;
     }
+  } else if (o_.undo_to && out.exit_code != kExitBug) {
+    // Back to the end of step K, written as the frame of step K is.
+    const int k = std::min<std::int64_t>(*o_.undo_to, steps_done_);
+    m_.undo_to(step_marks_[k]);
+    io::write_mesh(o_.out + "/restored." + o_.format, frame_mesh());
   }
   if (out.exit_code == kExitOk && out.steps_with_inverted > 0) out.exit_code = kExitInverted;
-  write_outputs(out, seconds_since(t_start));
+  if (out.exit_code == kExitOk && out.interrupted) out.exit_code = kExitInterrupted;
+  const char* status = out.exit_code == kExitBug ? "error"
+                       : out.interrupted         ? "interrupted"
+                       : out.steps_with_inverted ? "failed_steps"
+                                                 : "done";
+  write_outputs(out, seconds_since(t_start), status);
   if (!error_.empty()) print_error(error_);
-  if (!o_.quiet)
-    std::cerr << "revmesh run: " << steps_done_ << " steps, " << remesher_.stats().applied()
+  if (out.interrupted)
+    std::cerr << "revmesh run: interrupted by signal " << static_cast<int>(g_stop_signal)
+              << " after step " << steps_done_ << "; outputs written\n";
+  if (!o_.quiet || out.steps_with_inverted > 0)
+    std::cerr << "revmesh run: " << steps_done_ << " of " << o_.steps << " steps, "
+              << out.steps_with_inverted << " failed (ended with inverted elements), "
+              << out.steps_recovered << " recovered by substeps; " << remesher_.stats().applied()
               << " operations kept, " << remesher_.stats().rejected() << " rejected; worst "
               << measure_.name() << " " << number(final_.worst)
               << (o_.undo ? (out.restored ? "; input restored bit-for-bit" : "; NOT restored") : "")
@@ -395,9 +540,19 @@ RunOutcome Driver<D>::run() {
   return out;
 }
 
+// The progress line: step k of N, the worst element, elapsed time and an estimate of the
+// time left (the mean time per step so far, times the steps left).
 template <int D>
-void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
-  io::write_file_atomic(o_.out + "/stats.csv", stats_.str());
+void Driver<D>::progress(int k, const QualitySummary& st, double elapsed) const {
+  std::cerr << "step " << k << "/" << o_.steps << ": worst " << number(st.worst) << ", "
+            << st.elements << " elements, " << st.nonpositive << " inverted, "
+            << remesher_.stats().applied() << " operations kept; elapsed " << duration_text(elapsed)
+            << ", ETA " << duration_text(elapsed / k * (o_.steps - k)) << "\n";
+}
+
+template <int D>
+void Driver<D>::write_outputs(const RunOutcome& out, double wall, const char* status) {
+  stats_.close();
   if (!o_.trace.empty()) io::write_file_atomic(o_.trace, trace_.str());
   // ParaView time series.
   std::ostringstream pvd;
@@ -408,12 +563,24 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   pvd << "  </Collection>\n</VTKFile>\n";
   // A ParaView collection of .vtu frames (other formats have none).
   if (o_.format == "vtu") io::write_file_atomic(o_.out + "/run.pvd", pvd.str());
+  write_summary(out, wall, status);
+}
 
+// summary.json, written (atomically) when the run starts, with status "running", and at
+// its end: "done", "failed_steps" (exit 4), "interrupted" (exit 130) or "error" (exit 3).
+template <int D>
+void Driver<D>::write_summary(const RunOutcome& out, double wall, const char* status) {
   nlohmann::ordered_json j;
+  j["status"] = status;
+  j["version"] = revmesh_version();
+  j["commit"] = revmesh_commit();
   j["input"] = o_.mesh;
   j["dimension"] = D;
-  j["deformation"] = {
-      {"kind", o_.deform}, {"amount", *o_.amount}, {"steps", o_.steps}, {"move", o_.move}};
+  j["deformation"] = {{"kind", o_.deform},
+                      {"amount", *o_.amount},
+                      {"steps", o_.steps},
+                      {"move", o_.move},
+                      {"there_and_back", o_.there_and_back}};
   j["metric"] = measure_.name();
   j["threshold"] = *o_.threshold;
   j["iterations"] = o_.iterations;
@@ -422,6 +589,10 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   j["seed"] = o_.seed;
   if (o_.refine_boundary) j["boundary_refinement"] = {{"edges_split", refined_}};
   j["steps_completed"] = steps_done_;
+  j["step_recovery"] = {{"max_substeps", o_.max_substeps},
+                        {"above_threshold", o_.substep_above},
+                        {"steps_recovered", out.steps_recovered},
+                        {"steps_failed", out.steps_with_inverted}};
   auto phase_json = [](const QualitySummary& s) {
     nlohmann::ordered_json p;
     p["elements"] = s.elements;
@@ -443,11 +614,17 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall) {
   for (int p = 0; p < static_cast<int>(Pass::count); ++p)
     if (rs.passes[p].used()) passes[pass_name(static_cast<Pass>(p))] = &rs.passes[p];
   for (const auto& [name, c] : ops) j["operations"][name] = counter_json(*c);
-  for (const auto& [name, c] : passes)
-    j["passes"][name] = {{"kept", c->applied}, {"rejected", c->rejected}};
+  for (int p = 0; p < static_cast<int>(Pass::count); ++p) {
+    const char* name = pass_name(static_cast<Pass>(p));
+    if (!passes.count(name)) continue;
+    j["passes"][name] = {{"kept", passes[name]->applied},
+                         {"rejected", passes[name]->rejected},
+                         {"seconds", remesher_.pass_seconds()[p]}};
+  }
   j["all_steps_injective"] = out.steps_with_inverted == 0 && out.exit_code != kExitBug;
   j["steps_with_inverted"] = out.steps_with_inverted;
   j["restored"] = o_.undo ? nlohmann::ordered_json(out.restored) : nlohmann::ordered_json();
+  if (o_.undo_to) j["restored_to_step"] = std::min<std::int64_t>(*o_.undo_to, steps_done_);
   j["restoration_guaranteed"] = !o_.no_control_mesh;
   j["exit_code"] = out.exit_code;
   if (!error_.empty()) j["error"] = error_;
@@ -492,6 +669,18 @@ RunOutcome run_driver(const RunOptions& in) {
 int cmd_run(RunOptions o) {
   if (o.steps < 1) {
     print_error("--steps must be at least 1");
+    return kExitUsage;
+  }
+  if (o.max_substeps < 1 || (o.max_substeps & (o.max_substeps - 1)) != 0) {
+    print_error("--max-substeps takes a power of two: 1 (no step recovery), 2, 4, 8, ...");
+    return kExitUsage;
+  }
+  if (o.undo_to && (*o.undo_to < 0 || *o.undo_to > o.steps)) {
+    print_error("--undo-to takes a step from 0 to --steps (" + std::to_string(o.steps) + ")");
+    return kExitUsage;
+  }
+  if (o.undo_to && o.undo) {
+    print_error("--undo and --undo-to exclude each other (--undo-to 0 is the input)");
     return kExitUsage;
   }
   if (o.format != "vtu" && o.format != "msh" && o.format != "mesh") {

@@ -1,5 +1,6 @@
 // `revmesh run`: the deformation driver. Per step: deform (journaled world moves),
-// record stats, remesh (Algorithm 1), check the whole mesh, record stats, write a frame.
+// remesh (Algorithm 1), check, and, if the step ends with inverted elements, undo it and
+// do it again in halves (step recovery); then record stats and write a frame.
 #pragma once
 
 #include <cstdint>
@@ -15,15 +16,22 @@ struct RunOptions {
   std::string deform;  // empty: twist in 3D, stretch in 2D
   std::optional<double> amount;
   int steps = 100;
-  std::string move;    // all | boundary (default: boundary)
-  std::string metric;  // quality | dirichlet (default: quality in 2D, dirichlet in 3D)
+  bool there_and_back = false;  // the deformation forward, then back to the start
+  std::string move;             // all | boundary (default: boundary)
+  std::string metric;           // quality | dirichlet (default: quality in 2D, dirichlet in 3D)
   std::string dirichlet_reference = "regular";
+  std::string dirichlet_form = "squared";  // squared | thesis (eq. 3.3 as written)
   std::string tet_harmonic = "inverse-square";
   std::optional<double> threshold;
   int iterations = 3;
   std::string verify = "local";
   bool no_control_mesh = false;
   bool undo = false;
+  std::optional<int> undo_to;  // undo back to the end of step K (0: the input) at the end
+  // Step recovery: a step that ends with inverted world elements is undone and done again
+  // as two halves, recursively, in at most this many pieces (1: no recovery).
+  int max_substeps = 8;
+  bool substep_above = false;  // recover steps that end above the threshold too
   std::string trace;
   bool view = false;  // then DIR/view.html of the run's trace (cli.cpp, reference/view.hpp)
   std::uint64_t seed = 0;
@@ -43,7 +51,9 @@ int cmd_run(RunOptions o);
 struct RunOutcome {
   int exit_code = 0;
   bool restored = false;
-  std::int64_t steps_with_inverted = 0;
+  std::int64_t steps_with_inverted = 0;  // steps that still end with inverted elements
+  std::int64_t steps_recovered = 0;      // steps that needed substeps and then ended well
+  bool interrupted = false;              // SIGINT / SIGTERM: stopped after a whole step
 };
 RunOutcome run_driver(const RunOptions& o);
 

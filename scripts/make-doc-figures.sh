@@ -9,7 +9,8 @@ dir=$(scripts/build.sh | tail -n 1)
 mkdir -p docs/figures out/experiments
 names=()
 [ "$which" = 3d ] || names+=(2d-stretch 2d-compress 2d-threshold)
-[ "$which" = 2d ] || names+=(3d-twist-threshold 3d-twist-timesteps 3d-stretch-threshold 3d-control-mesh)
+[ "$which" = 2d ] || names+=(3d-twist-threshold 3d-twist-timesteps 3d-stretch-threshold 3d-control-mesh
+  3d-twist-angles 3d-stretch-timesteps 3d-stretch-factors 3d-reverse 3d-pass-timings)
 for x in "${names[@]}"; do
   "$dir/reference/revmesh" experiment "$x" --out "out/experiments/$x" > "docs/figures/$x.txt"
   for f in out/experiments/$x/*.png; do cp "$f" "docs/figures/$x-$(basename "$f")"; done

@@ -2,7 +2,9 @@
 """Figures for the 3D experiments of the thesis, section 5.2.
 
 Usage: plot_experiment3d.py DIR NAME   NAME: 3d-twist-threshold |
-       3d-stretch-threshold | 3d-twist-timesteps | 3d-control-mesh
+       3d-stretch-threshold | 3d-twist-timesteps | 3d-control-mesh |
+       3d-twist-angles | 3d-stretch-timesteps | 3d-stretch-factors |
+       3d-reverse | 3d-pass-timings
 
 Each subdirectory of DIR holds the stats.csv and summary.json of one `revmesh
 run` of the built-in bar, remeshed with the symmetric Dirichlet energy (larger
@@ -24,6 +26,26 @@ run` of the built-in bar, remeshed with the symmetric Dirichlet energy (larger
     DIR/control, DIR/no-control.  DIR/control_mesh.png: the worst energy per
     step with and without the control mesh, the whole run and a close up from
     the first applied operation.
+
+3d-twist-angles (fig. 5.8), 3d-stretch-factors (fig. 5.12)
+    DIR/a90 ... DIR/a360 (degrees), DIR/f150 ... DIR/f200 (factor x 100):
+    DIR/angles.png, DIR/factors.png, as the time-step figure over the amount.
+
+3d-stretch-timesteps (fig. 5.11)
+    DIR/d35-s10 ...: the stretch in N steps for two thresholds;
+    DIR/timesteps.png, one panel per threshold.
+
+3d-reverse (5.2.5)
+    DIR/there-and-back: the twist and its reverse in one run, with --undo;
+    DIR/input.vtu: the start.  Table: is the shape back (the boundary
+    vertices at their start positions), is the topology back (the same tets),
+    and did the journal restore the input bit-for-bit.  DIR/reverse.png: the
+    worst energy per step.
+
+3d-pass-timings (5.2.1)
+    DIR/twist, DIR/stretch: the half turn at d_max 45 and the stretch to 1.7
+    at d_max 40.  Table and DIR/passes.png: the time spent in each pass of
+    Algorithm 9 and its operations kept and rejected.
 """
 
 import math
@@ -45,7 +67,8 @@ from matplotlib.ticker import (FuncFormatter, LogLocator,  # noqa: E402
 matplotlib.rcParams["svg.hashsalt"] = "revmesh"
 
 NAMES = ("3d-twist-threshold", "3d-stretch-threshold", "3d-twist-timesteps",
-         "3d-control-mesh")
+         "3d-control-mesh", "3d-twist-angles", "3d-stretch-timesteps",
+         "3d-stretch-factors", "3d-reverse", "3d-pass-timings")
 COLOR_TIME, COLOR_WORST, COLOR_MEAN = "#1f5fa8", "#e41a1c", "#1b9e77"
 CLOSE_UP_STEPS = 60
 
@@ -98,7 +121,7 @@ def deformation(summary):
 def numbered_runs(directory, prefix):
     """The runs in DIR/<prefix><number>, sorted by the number."""
     found = [(int(m.group(1)), e) for e in os.listdir(directory)
-             if (m := re.fullmatch(prefix + r"(\d+)", e))
+             if (m := re.fullmatch(re.escape(prefix) + r"(\d+)", e))
              and os.path.isdir(os.path.join(directory, e))]
     if not found:
         raise InputError(f"{directory}: no subdirectories {prefix}<number>")
@@ -201,30 +224,38 @@ def experiment_threshold(directory, name):
     save(fig, directory, "threshold.png")
 
 
-def experiment_timesteps(directory, name):
-    runs = numbered_runs(directory, "s")
-    steps = [r["steps"] for r in runs]
-    desc = set_up(runs[0]["summary"], f"{min(steps)} … {max(steps)}")
+def draw_sweep(ax, runs, x, xlabel, log):
+    """Time (left axis), final worst and mean energy (right) over x."""
     d_max = runs[0]["d_max"]
-    fig, ax = plt.subplots(figsize=(8, 5))
-    ax.plot(steps, [r["seconds"] for r in runs], "o-", color=COLOR_TIME,
+    ax.plot(x, [r["seconds"] for r in runs], "o-", color=COLOR_TIME,
             label="wall-clock time")
-    ax.set(xscale="log", xlabel="number of steps", ylim=(0, None))
-    ax.set_xticks(steps, [str(s) for s in steps], minor=False)
+    ax.set(xlabel=xlabel, ylim=(0, None))
+    if log:
+        ax.set_xscale("log")
+    ax.set_xticks(x, [f"{v:g}" for v in x], minor=False)
     ax.minorticks_off()
     ax.set_ylabel("wall-clock seconds", color=COLOR_TIME)
     right = ax.twinx()
     right.grid(False)
-    right.plot(steps, [r["final"] for r in runs], "s-", color=COLOR_WORST,
-               label="final worst energy")
-    right.plot(steps, [r["final_mean"] for r in runs], "^-", color=COLOR_MEAN,
+    finals = [r["final"] if math.isfinite(r["final"]) else math.nan
+              for r in runs]
+    right.plot(x, finals, "s-", color=COLOR_WORST, label="final worst energy")
+    right.plot(x, [r["final_mean"] for r in runs], "^-", color=COLOR_MEAN,
                label="final mean energy")
     right.axhline(d_max, color=COLOR_WORST, ls="--", lw=1.0,
                   label=f"$d_{{max}}$ = {d_max:g}")
-    right.set(ylim=(0, 1.15 * max([d_max] + [r["final"] for r in runs])),
-              ylabel="final Dirichlet energy")
+    top = max([d_max] + [f for f in finals if math.isfinite(f)])
+    right.set(ylim=(0, 1.15 * top), ylabel="final Dirichlet energy")
     handles = [h for a in (ax, right) for h in a.get_legend_handles_labels()[0]]
     ax.legend(handles=handles, loc="center", framealpha=0.9)
+
+
+def experiment_timesteps(directory, name):
+    runs = numbered_runs(directory, "s")
+    steps = [r["steps"] for r in runs]
+    desc = set_up(runs[0]["summary"], f"{min(steps)} … {max(steps)}")
+    fig, ax = plt.subplots(figsize=(8, 5))
+    draw_sweep(ax, runs, steps, "number of steps", True)
     ax.set_title(f"{desc} — time and final energy")
     print_table(f"experiment: {name} ({desc})",
                 ["steps", "deg/step", "wall s", "final worst", "final mean",
@@ -265,6 +296,125 @@ def experiment_control_mesh(directory, name):
     save(fig, directory, "control_mesh.png")
 
 
+def sweep_table(name, desc, runs, first=None, values=None):
+    """One row per run; `first`: a leading column (the swept amount)."""
+    head = ["steps", "wall s", "final worst", "final mean", "ops applied",
+            "max remeshed", "steps above", "category"]
+    rows = [[r["steps"], f"{r['seconds']:.2f}", f"{r['final']:.3f}",
+             f"{r['final_mean']:.3f}", r["ops"], f"{r['max_rem']:.3f}",
+             f"{r['above']} / {r['steps']}", r["category"]] for r in runs]
+    if first:
+        head = [first] + head
+        rows = [[v] + row for v, row in zip(values, rows)]
+    print_table(f"experiment: {name} ({desc})", head, rows)
+
+
+def experiment_amounts(directory, name):
+    """3d-twist-angles (DIR/a<degrees>) or 3d-stretch-factors (DIR/f<100 x>)."""
+    angles = name == "3d-twist-angles"
+    runs = numbered_runs(directory, "a" if angles else "f")
+    values = [deformation(r["summary"]).get("amount") for r in runs]
+    d_max = runs[0]["d_max"]
+    kind = "Twist" if angles else "Stretch"
+    desc = (f"{kind} of {values[0]:g} … {values[-1]:g}"
+            f"{'°' if angles else '×'}, d_max = {d_max:g}")
+    fig, ax = plt.subplots(figsize=(8, 5))
+    draw_sweep(ax, runs, values,
+               "twist angle (degrees)" if angles else "stretch factor", False)
+    ax.set_title(f"{desc} — time and final energy")
+    sweep_table(name, desc, runs, "angle" if angles else "factor",
+                [f"{v:g}" for v in values])
+    save(fig, directory, "angles.png" if angles else "factors.png")
+
+
+def experiment_stretch_timesteps(directory, name):
+    by_d = {}
+    for e in sorted(os.listdir(directory)):
+        if (m := re.fullmatch(r"d(\d+)-s(\d+)", e)):
+            by_d.setdefault(int(m.group(1)), []).append(
+                (int(m.group(2)), load_run(os.path.join(directory, e))))
+    if not by_d:
+        raise InputError(f"{directory}: no subdirectories d<d_max>-s<steps>")
+    fig, axes = plt.subplots(1, len(by_d), figsize=(8 * len(by_d), 5))
+    axes = axes if len(by_d) > 1 else [axes]
+    for ax, (d, pairs) in zip(axes, sorted(by_d.items())):
+        pairs.sort(key=lambda p: p[0])
+        runs = [r for _, r in pairs]
+        steps = [n for n, _ in pairs]
+        desc = set_up(runs[0]["summary"], f"{min(steps)} … {max(steps)}")
+        draw_sweep(ax, runs, steps, "number of steps", True)
+        ax.set_title(f"{desc}, $d_{{max}}$ = {d}")
+        sweep_table(name, f"{desc}, d_max = {d}", runs)
+    save(fig, directory, "timesteps.png")
+
+
+def experiment_reverse(directory, name):
+    import meshio
+    import numpy as np
+    sub = os.path.join(directory, "there-and-back")
+    run = load_run(sub)
+    start = meshio.read(os.path.join(directory, "input.vtu"))
+    final = meshio.read(os.path.join(sub, "final.vtu"))
+    tets = final.cells_dict["tetra"]
+    world, material = final.points[:, :3], final.point_data["material"][:, :3]
+    # Boundary vertices: those on a face of exactly one tet.
+    faces = {}
+    for t in tets.tolist():
+        for f in ((t[0], t[1], t[2]), (t[0], t[1], t[3]), (t[0], t[2], t[3]),
+                  (t[1], t[2], t[3])):
+            key = tuple(sorted(f))
+            faces[key] = faces.get(key, 0) + 1
+    boundary = sorted({v for f, n in faces.items() if n == 1 for v in f})
+    shape_gap = float(np.max(np.abs(world[boundary] - material[boundary])))
+    interior_gap = float(np.max(np.abs(world - material)))
+    ta = start.cells_dict["tetra"]
+    # The same topology: the same tets over the same vertices, named by the trace's
+    # vertex ids (point data `vertex_id`; the input's ids are its file order).
+    ids = final.point_data["vertex_id"].astype(int).ravel()
+    same_topology = ({tuple(sorted(t)) for t in ta.tolist()} ==
+                     {tuple(sorted(ids[v] for v in t)) for t in tets.tolist()})
+    restored = run["summary"].get("restored")
+    fig, ax = plt.subplots(figsize=(9, 5))
+    draw_worst(ax, [run], [COLOR_WORST], ["there and back"], run["d_max"])
+    ax.set_title(f"{set_up(run['summary'])}, there and back — worst energy")
+    ax.legend(loc="upper right", framealpha=0.9)
+    print_table(f"experiment: {name} ({set_up(run['summary'])}, there and back, "
+                f"d_max = {run['d_max']:g})",
+                ["tets in", "tets out", "shape back: max |world - material| on "
+                 "the boundary", "max |world - material|", "same topology",
+                 "final worst", "undo restores the input"],
+                [[len(ta), len(tets), f"{shape_gap:g}", f"{interior_gap:.3g}",
+                  "yes" if same_topology else "no", f"{run['final']:.3f}",
+                  "yes" if restored else "no"]])
+    save(fig, directory, "reverse.png")
+
+
+def experiment_pass_timings(directory, name):
+    runs = [load_run(os.path.join(directory, sub)) for sub in ("twist", "stretch")]
+    order = ["topological", "contraction", "insertion", "smoothing"]
+    rows = []
+    fig, ax = plt.subplots(figsize=(8, 5))
+    width = 0.38
+    for k, run in enumerate(runs):
+        passes = run["summary"].get("passes", {})
+        total = sum(passes.get(p, {}).get("seconds", 0.0) for p in order)
+        secs = [passes.get(p, {}).get("seconds", 0.0) for p in order]
+        ax.bar([i + (k - 0.5) * width for i in range(len(order))], secs, width,
+               label=f"{run['name']}: {set_up(run['summary'])}")
+        for p, t in zip(order, secs):
+            c = passes.get(p, {})
+            rows.append([run["name"], p, c.get("kept", 0), c.get("rejected", 0),
+                         f"{t:.3f}", f"{100 * t / total:.1f} %" if total else "-"])
+    ax.set_xticks(range(len(order)), order)
+    ax.set_ylabel("seconds in the pass (all steps)")
+    ax.set_title("Time per pass of Algorithm 9")
+    ax.legend(framealpha=0.9)
+    print_table(f"experiment: {name} (twist at d_max {runs[0]['d_max']:g}, "
+                f"stretch at d_max {runs[1]['d_max']:g})",
+                ["run", "pass", "kept", "rejected", "seconds", "share"], rows)
+    save(fig, directory, "passes.png")
+
+
 def main(argv):
     prog = os.path.basename(argv[0])
     if len(argv) != 3 or argv[1] in ("-h", "--help"):
@@ -281,6 +431,14 @@ def main(argv):
             experiment_threshold(directory, name)
         elif name == "3d-twist-timesteps":
             experiment_timesteps(directory, name)
+        elif name in ("3d-twist-angles", "3d-stretch-factors"):
+            experiment_amounts(directory, name)
+        elif name == "3d-stretch-timesteps":
+            experiment_stretch_timesteps(directory, name)
+        elif name == "3d-reverse":
+            experiment_reverse(directory, name)
+        elif name == "3d-pass-timings":
+            experiment_pass_timings(directory, name)
         else:
             experiment_control_mesh(directory, name)
     except InputError as e:

@@ -52,6 +52,14 @@ add_dependencies(test_replay revmesh)  # the command-line tests run the revmesh 
 add_test(NAME interop_install_consumer
   COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/install_consumer.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(interop_install_consumer PROPERTIES LABELS interop TIMEOUT 900)
+# SIGINT / SIGTERM: a run finishes its step, writes its outputs and exits 130.
+add_test(NAME run_signals COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/run_signals.sh $<TARGET_FILE:revmesh>
+  ${CMAKE_CURRENT_BINARY_DIR}/run_signals)
+set_tests_properties(run_signals PROPERTIES LABELS unit TIMEOUT 120)
+# The quick chapter-5 experiments end to end, --dirichlet-form thesis and --version.
+add_test(NAME cli_experiments COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/experiments.sh $<TARGET_FILE:revmesh>
+  ${CMAKE_CURRENT_BINARY_DIR}/cli_experiments)
+set_tests_properties(cli_experiments PROPERTIES LABELS unit TIMEOUT 300)
 add_test(NAME interop_run_gmsh_rect
   COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/run_gmsh_rect.sh $<TARGET_FILE:revmesh>
     ${CMAKE_CURRENT_BINARY_DIR}/run_gmsh_rect)

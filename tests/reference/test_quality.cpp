@@ -61,6 +61,27 @@ TEST(Quality, SymmetricDirichlet) {
   EXPECT_TRUE(std::isinf(dirichlet_energy<2>(inverted, rest)));
 }
 
+// The thesis's eq. 3.3 as written: unsquared Frobenius norms, minus 2D (6 in 3D).
+TEST(Quality, SymmetricDirichletThesisForm) {
+  const double* tet[4] = {kRegularTet[0], kRegularTet[1], kRegularTet[2], kRegularTet[3]};
+  // J = I: ||I|| + ||I^-1|| - 6 = 2 sqrt(3) - 6, below 0 (the squared form gives 0).
+  EXPECT_NEAR(dirichlet_energy_regular<3>(tet, DirichletForm::thesis), 2 * std::sqrt(3.0) - 6,
+              1e-13);
+  // J = diag(2, 1): ||J|| = sqrt(5), ||J^-1|| = sqrt(1.25); minus 4.
+  const double r0[2] = {0, 0}, r1[2] = {1, 0}, r2[2] = {0, 1};
+  const double w1[2] = {2, 0};
+  const double* rest[3] = {r0, r1, r2};
+  const double* world[3] = {r0, w1, r2};
+  EXPECT_NEAR(dirichlet_energy<2>(world, rest, DirichletForm::thesis),
+              std::sqrt(5.0) + std::sqrt(1.25) - 4, 1e-15);
+  const double* inverted[3] = {r0, r2, r1};
+  EXPECT_TRUE(std::isinf(dirichlet_energy<2>(inverted, rest, DirichletForm::thesis)));
+  // The measure names its form (summary.json, stats).
+  MeasureConfig c{Metric::dirichlet};
+  c.form = DirichletForm::thesis;
+  EXPECT_EQ(Measure<3>(c).name(), "dirichlet-thesis");
+}
+
 TEST(Quality, Angles) {
   const double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1};
   EXPECT_NEAR(min_angle_degrees(a, b, c), 45.0, 1e-12);

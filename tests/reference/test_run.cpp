@@ -70,7 +70,7 @@ TEST_P(RunEndToEnd, VerifyFullUndoRestores) {
     std::vector<std::string> f;
     std::stringstream ls(line);
     for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 10u) << line;
+    ASSERT_EQ(f.size(), 11u) << line;
     if (f[1] == "remeshed") {
       ++remeshed_rows;
       EXPECT_EQ(f[6], "0") << line;
@@ -294,4 +294,128 @@ TEST(RunEndToEnd, BadUsageIsExitTwoWithoutOutput) {
   o.mesh = "/nonexistent.msh";
   EXPECT_EQ(cmd_run(o), 2);
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "stats.csv"));
+}
+
+// Step recovery: the built-in bar twisted 180° in 90 steps has a step that ends with an
+// inverted tet unless it is redone in halves (found by the thesis experiments). With
+// recovery it is redone, the run exits 0, stats.csv says in how many pieces, and the
+// history still undoes to the input bit-for-bit.
+TEST(RunEndToEnd3D, StepRecoveryRedoesAFailingStepInHalves) {
+  for (int max_substeps : {1, 8}) {
+    const fs::path dir = scratch("recovery" + std::to_string(max_substeps));
+    RunOptions o;
+    o.steps = 90;
+    o.frames = "none";
+    o.max_substeps = max_substeps;
+    o.undo = true;
+    o.trace = (dir / "trace.jsonl").string();
+    o.out = dir.string();
+    o.quiet = true;
+    const RunOutcome r = run_driver(o);
+    const std::string summary = slurp(dir / "summary.json");
+    if (max_substeps == 1) {
+      EXPECT_EQ(r.exit_code, 4);
+      EXPECT_GE(r.steps_with_inverted, 1);
+      EXPECT_NE(summary.find("\"status\": \"failed_steps\""), std::string::npos) << summary;
+      continue;
+    }
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_TRUE(r.restored);
+    EXPECT_EQ(r.steps_with_inverted, 0);
+    EXPECT_GE(r.steps_recovered, 1);
+    EXPECT_NE(summary.find("\"status\": \"done\""), std::string::npos) << summary;
+    // The recovered step's rows say how many pieces it took.
+    std::istringstream stats(slurp(dir / "stats.csv"));
+    std::string line;
+    std::getline(stats, line);
+    EXPECT_EQ(line.substr(line.find("substeps")), "substeps,seconds");
+    int split_rows = 0;
+    while (std::getline(stats, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      ASSERT_EQ(f.size(), 11u);
+      if (f[1] == "remeshed" && std::stoi(f[9]) > 1) {
+        ++split_rows;
+        EXPECT_EQ(f[6], "0") << line;  // the step ends with no inverted tet
+      }
+    }
+    EXPECT_EQ(split_rows, r.steps_recovered);
+  }
+}
+
+// --undo-to K: the mesh at the end of step K, byte-identical to the frame of step K.
+TEST(RunEndToEnd, UndoToStepKIsTheFrameOfStepK) {
+  for (int k : {0, 3, 6}) {
+    const fs::path dir = scratch("undo_to" + std::to_string(k));
+    RunOptions o;
+    o.mesh = "builtin:rect";
+    o.steps = 6;
+    o.amount = 1.6;
+    o.undo_to = k;
+    o.out = dir.string();
+    o.quiet = true;
+    ASSERT_EQ(run_driver(o).exit_code, 0);
+    char frame[64];
+    std::snprintf(frame, sizeof frame, "frames/step_%05d.vtu", k);
+    const std::string restored = slurp(dir / "restored.vtu");
+    EXPECT_FALSE(restored.empty());
+    EXPECT_EQ(restored, slurp(dir / frame)) << "K = " << k;
+    if (k > 0) {
+      EXPECT_NE(restored, slurp(dir / "frames/step_00000.vtu"));
+    }
+  }
+  RunOptions bad;
+  bad.mesh = "builtin:rect";
+  bad.steps = 6;
+  bad.quiet = true;
+  bad.out = (scratch("undo_to_bad") / "out").string();
+  bad.undo_to = 7;
+  EXPECT_EQ(cmd_run(bad), 2);
+  bad.undo_to = -1;
+  EXPECT_EQ(cmd_run(bad), 2);
+  bad.undo_to = 2;
+  bad.undo = true;
+  EXPECT_EQ(cmd_run(bad), 2);
+  bad.undo = false;
+  bad.max_substeps = 3;
+  EXPECT_EQ(cmd_run(bad), 2);
+  EXPECT_FALSE(fs::exists(fs::path(bad.out) / "stats.csv"));
+}
+
+// summary.json names the version and commit and says the run is done.
+TEST(RunEndToEnd, SummaryHasStatusVersionAndCommit) {
+  const fs::path dir = scratch("status");
+  RunOptions o;
+  o.mesh = "builtin:rect";
+  o.steps = 2;
+  o.out = dir.string();
+  o.quiet = true;
+  ASSERT_EQ(run_driver(o).exit_code, 0);
+  const std::string summary = slurp(dir / "summary.json");
+  EXPECT_EQ(summary.find("{\n  \"status\": \"done\",\n  \"version\": \""), 0u) << summary;
+  EXPECT_NE(summary.find("\"commit\": \""), std::string::npos);
+  EXPECT_NE(summary.find("\"steps_recovered\": 0"), std::string::npos);
+}
+
+// Found by Runs.UndoToStepKGivesTheFrameOfStepK: on the bar stretched (sides bowed) in
+// one step, an insertion's topological pass made three 2-2 flips along a side, each on
+// its own exact plane but joined into one connected piece of boundary change. The
+// checker took that for a bug (exit 3) until it also accepted a change that is closed
+// plane by plane.
+TEST(RunEndToEnd3D, SeveralTwoTwoFlipsInOneInsertionKeepTheBoundary) {
+  const fs::path dir = scratch("flips22_in_insertion");
+  RunOptions o;
+  o.deform = "stretch";
+  o.amount = 1.5;
+  o.steps = 1;
+  o.threshold = 20.0;
+  o.frames = "none";
+  o.verify = "full";
+  o.undo = true;
+  o.out = dir.string();
+  o.quiet = true;
+  const RunOutcome r = run_driver(o);
+  EXPECT_EQ(r.exit_code, 0) << slurp(dir / "summary.json");
+  EXPECT_TRUE(r.restored);
 }
