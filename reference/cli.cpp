@@ -108,15 +108,20 @@ int main(int argc, char** argv) {
               "try again operations rejected before on an unchanged neighbourhood (slower; "
               "the result is the same, which this flag lets you check)");
 
-  std::string experiment, experiment_out;
+  ExperimentArgs experiment;
   auto* x = app.add_subcommand("experiment", "re-run one of the thesis's experiments");
-  x->add_option("name", experiment,
+  x->add_option("name", experiment.name,
                 "2d-stretch | 2d-compress | 2d-threshold | 3d-twist-threshold | "
                 "3d-twist-timesteps | 3d-stretch-threshold | 3d-control-mesh | "
                 "3d-twist-angles | 3d-stretch-timesteps | 3d-stretch-factors | 3d-reverse | "
                 "3d-pass-timings")
       ->required();
-  x->add_option("--out", experiment_out, "output directory (default out/NAME)");
+  x->add_option("--out", experiment.out, "output directory (default out/NAME)");
+  x->add_flag("--plan", experiment.plan,
+              "print each run as a self-contained `revmesh run` command, one a line (for GNU "
+              "parallel or a Slurm job array), instead of running them");
+  x->add_flag("--collect", experiment.collect,
+              "draw the figures and tables from the outputs of a plan's runs in --out");
 
   ReplayArgs replay;
   auto* p = app.add_subcommand("replay", "validate a trace of operations line by line (I1-I5)");
@@ -156,7 +161,7 @@ int main(int argc, char** argv) {
       return run.view ? view_after_run(run, cmd_run(run)) : cmd_run(run);
     }
     if (v->parsed()) return cmd_view(view);
-    if (x->parsed()) return cmd_experiment(experiment, experiment_out);
+    if (x->parsed()) return cmd_experiment(experiment);
     if (p->parsed()) return cmd_replay(replay);
     return kExitUsage;
   };

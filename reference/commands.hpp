@@ -44,7 +44,13 @@ struct GenerateArgs {
 };
 int cmd_generate(const GenerateArgs& a);
 
-int cmd_experiment(const std::string& name, const std::string& out);
+struct ExperimentArgs {
+  std::string name;
+  std::string out;       // default out/NAME
+  bool plan = false;     // print the runs as self-contained `revmesh run` commands
+  bool collect = false;  // only draw the figures from the runs of a plan
+};
+int cmd_experiment(const ExperimentArgs& a);
 
 // "revmesh: error: <message>" on stderr.
 void print_error(const std::string& message);

@@ -21,7 +21,9 @@
 //                        the stretch to 1.7x at d_max 40
 // Each run writes what `revmesh run` writes; then scripts/plot_experiment.py (2D) or
 // scripts/plot_experiment3d.py (3D), if /usr/bin/python3 with matplotlib is there, draws
-// the PNG figures.
+// the PNG figures. With --plan the runs are printed as `revmesh run` commands instead, one
+// a line, to run anywhere (GNU parallel, a Slurm job array: scripts/slurm-plan.sh);
+// --collect then draws the figures from their outputs.
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -88,11 +90,10 @@ int plot(const std::string& dir, const std::string& name) {
   const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "' '" + name + "'";
   return std::system(cmd.c_str()) == 0 ? kExitOk : kExitUsage;
 }
-}  // namespace
 
-int cmd_experiment(const std::string& name, const std::string& out_arg) {
-  const std::string out = out_arg.empty() ? "out/" + name : out_arg;
-  std::vector<RunOptions> runs;
+// The runs of experiment `name` into `out`; false for an unknown name.
+bool experiment_runs(const std::string& name, const std::string& out,
+                     std::vector<RunOptions>& runs) {
   if (name == "2d-stretch") {
     runs.push_back(thesis_2d("stretch", 1.5, out));
   } else if (name == "2d-compress") {
@@ -139,20 +140,102 @@ int cmd_experiment(const std::string& name, const std::string& out_arg) {
     o.there_and_back = true;  // 360 steps forward, 360 back
     o.undo = true;
     runs.push_back(o);
-    std::filesystem::create_directories(out);
-    io::write_mesh(out + "/input.vtu", generate_box(BoxOptions{}));
   } else if (name == "3d-pass-timings") {
     // The two jobs of this page (with every vertex driven, the half turn never reaches
     // d_max 45: nothing to time).
     runs.push_back(thesis_3d("twist", 180, 360, 45, out + "/twist"));
     runs.push_back(thesis_3d("stretch", 1.7, 300, 40, out + "/stretch"));
   } else {
+    return false;
+  }
+  return true;
+}
+
+// A word for the shell, single-quoted where it needs to be.
+std::string shell_word(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789-_./:=+,") == std::string::npos)
+    return w;
+  std::string q = "'";
+  for (char c : w) {
+    if (c == '\'')
+      q += "'\\''";  // end the quote, an escaped quote, quote again
+    else
+      q += c;
+  }
+  q += '\'';
+  return q;
+}
+
+// The `revmesh run` command line of one run: self-contained (this binary's absolute
+// path, an absolute output directory) and giving the same options back, so that the run
+// writes what the experiment's own run writes (numbers in shortest round-trip form).
+std::string run_command(const RunOptions& o) {
+  std::error_code ec;
+  std::string self = std::filesystem::canonical("/proc/self/exe", ec).string();
+  if (ec) self = "revmesh";
+  std::vector<std::string> w = {
+      self,           "run",
+      "--mesh",       o.mesh,
+      "--deform",     o.deform,
+      "--amount",     io::format_double(*o.amount),
+      "--steps",      std::to_string(o.steps),
+      "--move",       o.move,
+      "--metric",     o.metric,
+      "--threshold",  io::format_double(*o.threshold),
+      "--iterations", std::to_string(o.iterations),
+      "--frames",     o.frames,
+      "--out",        std::filesystem::absolute(o.out).lexically_normal().string()};
+  if (o.no_control_mesh) w.push_back("--no-control-mesh");
+  if (o.there_and_back) w.push_back("--there-and-back");
+  if (o.undo) w.push_back("--undo");
+  if (o.quiet) w.push_back("--quiet");
+  std::string line;
+  for (const auto& x : w) {
+    if (!line.empty()) line += ' ';
+    line += shell_word(x);
+  }
+  return line;
+}
+
+// What the figures need besides the runs: 3d-reverse compares with its start mesh.
+void write_extras(const std::string& name, const std::string& out) {
+  if (name == "3d-reverse") {
+    std::filesystem::create_directories(out);
+    io::write_mesh(out + "/input.vtu", generate_box(BoxOptions{}));
+  }
+}
+}  // namespace
+
+int cmd_experiment(const ExperimentArgs& a) {
+  const std::string& name = a.name;
+  const std::string out = a.out.empty() ? "out/" + name : a.out;
+  std::vector<RunOptions> runs;
+  if (!experiment_runs(name, out, runs)) {
     print_error("unknown experiment '" + name +
                 "' (2d-stretch, 2d-compress, 2d-threshold, 3d-twist-threshold, "
                 "3d-twist-timesteps, 3d-stretch-threshold, 3d-control-mesh, "
                 "3d-twist-angles, 3d-stretch-timesteps, 3d-stretch-factors, 3d-reverse, "
                 "3d-pass-timings)");
     return kExitUsage;
+  }
+  if (a.plan && a.collect) {
+    print_error("--plan and --collect exclude each other");
+    return kExitUsage;
+  }
+  if (a.plan) {  // one line per run, in any order, on any machine that sees `out`
+    for (const auto& o : runs) std::cout << run_command(o) << "\n";
+    return kExitOk;
+  }
+  if (a.collect) {  // the runs of a plan, done elsewhere: check they finished, then plot
+    for (const auto& o : runs)
+      if (!std::filesystem::exists(o.out + "/summary.json") ||
+          !std::filesystem::exists(o.out + "/stats.csv")) {
+        print_error(o.out + ": no summary.json / stats.csv: this run of the plan has not run");
+        return kExitUsage;
+      }
+    write_extras(name, out);
+    return plot(out, name);
   }
   for (const auto& o : runs) {
     std::cerr << "experiment " << name << ": running into " << o.out << "\n";
@@ -169,6 +252,7 @@ int cmd_experiment(const std::string& name, const std::string& out_arg) {
     // Inverted elements at the end of a step are a result here, not a failure.
     if (r.exit_code != kExitOk && r.exit_code != kExitInverted) return r.exit_code;
   }
+  write_extras(name, out);
   return plot(out, name);
 }
 

@@ -6,10 +6,12 @@ packages=(
   libcgal-dev libgmp-dev libeigen3-dev zlib1g-dev
   libcli11-dev nlohmann-json3-dev libsimdjson-dev libssl-dev libpugixml-dev
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
-  gmsh tetgen python3-meshio python3-matplotlib python3-numpy time
+  gmsh tetgen python3-meshio python3-matplotlib python3-numpy time parallel
   pybind11-dev python3-dev python3-pytest python3-hypothesis
 )
 packages+=(chromium)  # the trace viewer's browser tests (tests/viewer)
+# A single-node Slurm for the test of scripts/slurm-plan.sh (label slurm), on request only.
+[ "${1:-}" = "--slurm" ] && packages+=(slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

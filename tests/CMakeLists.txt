@@ -60,6 +60,15 @@ set_tests_properties(run_signals PROPERTIES LABELS unit TIMEOUT 120)
 add_test(NAME cli_experiments COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/experiments.sh $<TARGET_FILE:revmesh>
   ${CMAKE_CURRENT_BINARY_DIR}/cli_experiments)
 set_tests_properties(cli_experiments PROPERTIES LABELS unit TIMEOUT 300)
+# experiment --plan through GNU parallel -j2 and --collect: byte-identical to the serial runs.
+add_test(NAME cli_plan_parallel COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/plan_parallel.sh
+  $<TARGET_FILE:revmesh> ${CMAKE_CURRENT_BINARY_DIR}/cli_plan_parallel)
+set_tests_properties(cli_plan_parallel PROPERTIES LABELS unit TIMEOUT 300)
+# scripts/slurm-plan.sh on a single-node Slurm started by the test (root; scripts/test.sh
+# --slurm installs slurm-wlm): label slurm, outside the default run.
+add_test(NAME slurm_plan COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/slurm_plan.sh
+  $<TARGET_FILE:revmesh> ${CMAKE_CURRENT_BINARY_DIR}/slurm_plan)
+set_tests_properties(slurm_plan PROPERTIES LABELS slurm TIMEOUT 600)
 add_test(NAME interop_run_gmsh_rect
   COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/run_gmsh_rect.sh $<TARGET_FILE:revmesh>
     ${CMAKE_CURRENT_BINARY_DIR}/run_gmsh_rect)
