@@ -112,6 +112,14 @@ class Driver {
 
   RunOutcome run();
 
+  // A run step by step, for programs (RunSession): no files, the whole journal kept.
+  std::string begin_session();
+  bool session_step(bool& injective);
+  void session_undo_to(int k);
+  int steps_done() const { return static_cast<int>(steps_done_); }
+  std::size_t step_mark(int k) const { return step_marks_.at(k); }
+  io::RawMesh frame() const { return frame_mesh(); }
+
  private:
   MeasureConfig measure_config() const {
     MeasureConfig c;
@@ -540,6 +548,39 @@ RunOutcome Driver<D>::run() {
   return out;
 }
 
+// The session: the input checked, the start's mark taken. Returns an error, or "".
+template <int D>
+std::string Driver<D>::begin_session() {
+  const CheckReport input_report = check_mesh(m_, CheckOptions{});
+  if (!input_report.ok()) return o_.mesh + ": input mesh is not valid: " + input_report.summary();
+  material_measure_ = total_measure(m_, Space::material);
+  step_marks_.assign(1, m_.mark());
+  return "";
+}
+
+// The next step, with step recovery; false on a revmesh bug (error_ set).
+template <int D>
+bool Driver<D>::session_step(bool& injective) {
+  const int k = static_cast<int>(steps_done_) + 1;
+  StepEnd end;
+  if (!step_piece(k, static_cast<double>(k - 1) / o_.steps, static_cast<double>(k) / o_.steps, 1,
+                  end))
+    return false;
+  injective = end.injective;
+  steps_done_ = k;
+  step_marks_.push_back(m_.mark());
+  return true;
+}
+
+// Back to the end of step k through the journal; the steps after it can be done again.
+template <int D>
+void Driver<D>::session_undo_to(int k) {
+  m_.undo_to(step_marks_.at(k));
+  step_marks_.resize(k + 1);
+  steps_done_ = k;
+  time_ = static_cast<double>(k) / o_.steps;
+}
+
 // The progress line: step k of N, the worst element, elapsed time and an estimate of the
 // time left (the mean time per step so far, times the steps left).
 template <int D>
@@ -647,11 +688,9 @@ io::RawMesh run_input_mesh(const std::string& mesh) {
   return io::read_mesh(mesh);
 }
 
-RunOutcome run_driver(const RunOptions& in) {
-  RunOptions o = in;
-  if (o.mesh.empty()) o.mesh = "builtin:bar";  // the name summary.json and errors show
-  io::RawMesh raw = run_input_mesh(o.mesh);
-  const int D = raw.dim;
+namespace {
+// The options a run takes when they are not given, which depend on the dimension.
+RunOptions with_defaults(RunOptions o, int D) {
   if (o.deform.empty()) o.deform = D == 2 ? "stretch" : "twist";
   if (o.metric.empty()) o.metric = D == 2 ? "quality" : "dirichlet";
   if (!o.threshold) o.threshold = o.metric == "dirichlet" ? 45.0 : 0.5;
@@ -663,6 +702,87 @@ RunOutcome run_driver(const RunOptions& in) {
                                         : 1.0;
   }
   if (o.move.empty()) o.move = "boundary";  // the thesis drives the boundary in 2D and 3D
+  return o;
+}
+}  // namespace
+
+// RunSession: one Driver<2> or Driver<3> behind a small interface.
+struct RunSession::Impl {
+  virtual ~Impl() = default;
+  virtual std::string begin() = 0;
+  virtual bool step(bool& injective, std::string& error) = 0;
+  virtual void undo_to(int k) = 0;
+  virtual int steps_done() const = 0;
+  virtual std::size_t mark(int k) const = 0;
+  virtual io::RawMesh mesh() const = 0;
+};
+
+namespace {
+template <int D>
+struct SessionOf : RunSession::Impl {
+  SessionOf(const RunOptions& o, io::RawMesh raw) : driver(o, std::move(raw)) {}
+  std::string begin() override { return driver.begin_session(); }
+  bool step(bool& injective, std::string& error) override {
+    try {
+      if (driver.session_step(injective)) return true;
+      error = "a step broke an invariant (a revmesh bug)";
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    return false;
+  }
+  void undo_to(int k) override { driver.session_undo_to(k); }
+  int steps_done() const override { return driver.steps_done(); }
+  std::size_t mark(int k) const override { return driver.step_mark(k); }
+  io::RawMesh mesh() const override { return driver.frame(); }
+  Driver<D> driver;
+};
+}  // namespace
+
+RunSession::RunSession(const RunOptions& in) {
+  RunOptions o = in;
+  if (o.mesh.empty()) o.mesh = "builtin:bar";
+  io::RawMesh raw = run_input_mesh(o.mesh);
+  o = with_defaults(o, raw.dim);
+  o.trace.clear();  // a session writes nothing
+  steps_ = o.steps;
+  if (raw.dim == 2)
+    impl_ = std::make_unique<SessionOf<2>>(o, std::move(raw));
+  else
+    impl_ = std::make_unique<SessionOf<3>>(o, std::move(raw));
+  const std::string error = impl_->begin();
+  if (!error.empty()) throw std::invalid_argument(error);
+}
+RunSession::~RunSession() = default;
+int RunSession::steps_done() const {
+  return impl_->steps_done();
+}
+bool RunSession::step() {
+  if (steps_done() >= steps_) return false;
+  std::string error;
+  if (!impl_->step(last_injective_, error)) throw std::runtime_error(error);
+  return true;
+}
+void RunSession::undo_to_step(int k) {
+  if (k < 0 || k > steps_done())
+    throw std::invalid_argument("undo_to_step: step " + std::to_string(k) + " is not done");
+  impl_->undo_to(k);
+}
+std::size_t RunSession::step_mark(int k) const {
+  if (k < 0 || k > steps_done())
+    throw std::invalid_argument("step_mark: step " + std::to_string(k) + " is not done");
+  return impl_->mark(k);
+}
+io::RawMesh RunSession::mesh() const {
+  return impl_->mesh();
+}
+
+RunOutcome run_driver(const RunOptions& in) {
+  RunOptions o = in;
+  if (o.mesh.empty()) o.mesh = "builtin:bar";  // the name summary.json and errors show
+  io::RawMesh raw = run_input_mesh(o.mesh);
+  const int D = raw.dim;
+  o = with_defaults(o, D);
   return D == 2 ? run_dim<2>(o, std::move(raw)) : run_dim<3>(o, std::move(raw));
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -56,6 +57,34 @@ struct RunOutcome {
   bool interrupted = false;              // SIGINT / SIGTERM: stopped after a whole step
 };
 RunOutcome run_driver(const RunOptions& o);
+
+// A run step by step, for a program that wants to move back and forth: step() does the
+// next step (deformation, remeshing, check, step recovery), undo_to_step(k) goes back to
+// the end of step k through the journal, after which step() does step k + 1 again (the
+// same way: the run is deterministic). Nothing is written to files. step_mark(k) is the
+// journal length at the end of step k. Throws std::invalid_argument for an invalid input
+// mesh or a step not done, std::runtime_error when a step breaks an invariant (a bug).
+class RunSession {
+ public:
+  explicit RunSession(const RunOptions& o);
+  ~RunSession();
+  RunSession(const RunSession&) = delete;
+  RunSession& operator=(const RunSession&) = delete;
+  int steps() const { return steps_; }
+  int steps_done() const;
+  bool step();  // false when every step is done
+  bool last_step_injective() const { return last_injective_; }
+  void undo_to_step(int k);
+  std::size_t step_mark(int k) const;
+  io::RawMesh mesh() const;  // the current mesh, with a frame's fields
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  int steps_ = 0;
+  bool last_injective_ = true;
+};
 
 // The mesh a run starts from: builtin:bar (also for ""), builtin:rect, or a mesh file.
 io::RawMesh run_input_mesh(const std::string& mesh);

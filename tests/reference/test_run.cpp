@@ -419,3 +419,43 @@ TEST(RunEndToEnd3D, SeveralTwoTwoFlipsInOneInsertionKeepTheBoundary) {
   EXPECT_EQ(r.exit_code, 0) << slurp(dir / "summary.json");
   EXPECT_TRUE(r.restored);
 }
+
+// A program moves back and forth through a run: RunSession's undo_to_step(k) gives the
+// mesh at the end of step k again, bit for bit, and stepping on from there redoes the
+// same steps; the meshes are those of the frames `revmesh run` writes.
+TEST(RunSession, BackAndForthGivesTheFramesOfARun) {
+  for (const std::string mesh : {"builtin:rect", "builtin:bar"}) {
+    SCOPED_TRACE(mesh);
+    const fs::path dir = scratch("session_" + mesh.substr(8));
+    RunOptions o;
+    o.mesh = mesh;
+    o.steps = 8;
+    o.out = (dir / "run").string();
+    o.quiet = true;
+    ASSERT_EQ(run_driver(o).exit_code, 0);
+    auto frame = [&](int k) {
+      char name[64];
+      std::snprintf(name, sizeof name, "step_%05d.vtu", k);
+      return slurp(dir / "run" / "frames" / name);
+    };
+    auto written = [&](const io::RawMesh& m) {
+      io::write_mesh((dir / "now.vtu").string(), m);
+      return slurp(dir / "now.vtu");
+    };
+    RunSession s(o);
+    EXPECT_EQ(written(s.mesh()), frame(0));
+    for (int k = 1; k <= 5; ++k) ASSERT_TRUE(s.step());
+    EXPECT_EQ(written(s.mesh()), frame(5));
+    EXPECT_GE(s.step_mark(5), s.step_mark(4));
+    s.undo_to_step(2);  // back
+    EXPECT_EQ(s.steps_done(), 2);
+    EXPECT_EQ(written(s.mesh()), frame(2));
+    while (s.step()) {  // and forth, to the end
+    }
+    EXPECT_EQ(s.steps_done(), 8);
+    EXPECT_EQ(written(s.mesh()), frame(8));
+    s.undo_to_step(0);
+    EXPECT_EQ(written(s.mesh()), frame(0));
+    EXPECT_THROW(s.undo_to_step(1), std::invalid_argument);
+  }
+}
