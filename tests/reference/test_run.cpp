@@ -459,3 +459,31 @@ TEST(RunSession, BackAndForthGivesTheFramesOfARun) {
     EXPECT_THROW(s.undo_to_step(1), std::invalid_argument);
   }
 }
+
+// --substep-above: steps that end above the threshold are redone in halves too. The bar
+// twisted 180° in 360 steps at d_max 50 has such steps and no inverted ones.
+TEST(RunEndToEnd3D, SubstepAboveRedoesStepsThatEndAboveTheThreshold) {
+  int split_rows[2] = {0, 0};
+  for (int above = 0; above < 2; ++above) {
+    const fs::path dir = scratch("substep_above" + std::to_string(above));
+    RunOptions o;
+    o.steps = 360;
+    o.threshold = 50.0;
+    o.frames = "none";
+    o.substep_above = above == 1;
+    o.out = dir.string();
+    o.quiet = true;
+    ASSERT_EQ(run_driver(o).exit_code, 0);
+    std::istringstream stats(slurp(dir / "stats.csv"));
+    std::string line;
+    std::getline(stats, line);
+    while (std::getline(stats, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      if (f[1] == "remeshed" && std::stoi(f[9]) > 1) ++split_rows[above];
+    }
+  }
+  EXPECT_EQ(split_rows[0], 0);  // nothing inverted: no recovery without the option
+  EXPECT_GT(split_rows[1], 0);
+}
