@@ -28,6 +28,17 @@ endif()
 if(REVMESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # The Python module is an instrumented library loaded by an uninstrumented python3:
+  # ASan's runtime must be preloaded there, and CPython's own allocations at exit are not
+  # leaks to report (REVMESH_PYTHON_ENV, used by the tests that import the module).
+  # libstdc++ too: without it ASan's __cxa_throw interceptor finds no real one, and the
+  # first C++ exception the module throws aborts python.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+    OUTPUT_VARIABLE _revmesh_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+    OUTPUT_VARIABLE _revmesh_libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(REVMESH_PYTHON_ENV
+    "LD_PRELOAD=${_revmesh_libasan}:${_revmesh_libstdcxx};ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
 find_package(CGAL REQUIRED)

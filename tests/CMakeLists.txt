@@ -52,6 +52,10 @@ add_dependencies(test_replay revmesh)  # the command-line tests run the revmesh 
 add_test(NAME interop_install_consumer
   COMMAND ${PROJECT_SOURCE_DIR}/tests/interop/install_consumer.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(interop_install_consumer PROPERTIES LABELS interop TIMEOUT 900)
+if(REVMESH_PYTHON_ENV)  # sanitizer build: what python3 needs to load the module
+  string(REPLACE ";" " " _env "${REVMESH_PYTHON_ENV}")
+  set_tests_properties(interop_install_consumer PROPERTIES ENVIRONMENT "REVMESH_PYTHON_ENV=${_env}")
+endif()
 # SIGINT / SIGTERM: a run finishes its step, writes its outputs and exits 130.
 add_test(NAME run_signals COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/run_signals.sh $<TARGET_FILE:revmesh>
   ${CMAKE_CURRENT_BINARY_DIR}/run_signals)

@@ -39,7 +39,8 @@ RC_PARAMS="seed=1 max_success=50 verbose_progress=0" "$tmp/build/revmesh_consume
 # The installed Python module imports from the prefix alone and checks a mesh.
 pydir=$(find "$tmp/prefix" -type d -name revmesh -path '*dist-packages*' | head -n 1)
 [ -n "$pydir" ] || { echo "install_consumer: no Python package installed" >&2; exit 1; }
-(cd "$tmp" && PYTHONPATH=$(dirname "$pydir") /usr/bin/python3 -c "
+# REVMESH_PYTHON_ENV: in a sanitizer build, ASan's runtime preloaded (tests/CMakeLists.txt).
+(cd "$tmp" && env ${REVMESH_PYTHON_ENV:-} PYTHONPATH=$(dirname "$pydir") /usr/bin/python3 -c "
 import revmesh
 assert revmesh.__file__.startswith('$tmp/prefix'), revmesh.__file__
 p, c = revmesh.generate('sliver', 3, 5)

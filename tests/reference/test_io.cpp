@@ -610,7 +610,8 @@ TEST(Malformed, EveryClassGivesIoErrorNamingFileAndLine) {
       {"bin.msh", std::string("$MeshFormat\n4.1 1 8\n\x02\0\0\0\n$EndMeshFormat\n", 40),
        ":3: the int after the format line must be 1"},
       {"bin2.msh",
-       std::string("$MeshFormat\n2.2 1 8\n\x01\0\0\0\n$EndMeshFormat\n$Nodes\n2\n\1", 53),
+       // Three bytes of a node's 4-byte tag, then the end of the file.
+       std::string("$MeshFormat\n2.2 1 8\n\x01\0\0\0\n$EndMeshFormat\n$Nodes\n2\n\1\0\0", 52),
        ":6: binary data truncated"},
       {"bin3.msh", std::string("$MeshFormat\n4.1 1 4\n\x01\0\0\0\n$EndMeshFormat\n", 40),
        ":2: binary msh needs data-size 8"},
