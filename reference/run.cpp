@@ -111,6 +111,7 @@ class Driver {
   }
 
   RunOutcome run();
+  RunOutcome run_steps(RunOutcome out, Clock::time_point t_start);
 
   // A run step by step, for programs (RunSession): no files, the whole journal kept.
   std::string begin_session();
@@ -467,6 +468,24 @@ RunOutcome Driver<D>::run() {
   stats_.flush();
   initial_ = final_ = summarize(m_, measure_);
   write_summary(out, seconds_since(t_start), "running");
+  try {
+    return run_steps(out, t_start);
+  } catch (const std::exception& e) {
+    // Not a silent "running": a run that stops on an error (a frame that cannot be
+    // written, say) says so in its summary, then the error goes on to the command.
+    error_ = e.what();
+    out.exit_code = kExitUsage;
+    try {
+      write_summary(out, seconds_since(t_start), "error");
+    } catch (const std::exception&) {
+    }
+    throw;
+  }
+}
+
+// The steps, the final mesh, the undo and the outputs (run(), once the run has started).
+template <int D>
+RunOutcome Driver<D>::run_steps(RunOutcome out, Clock::time_point t_start) {
   if (frame_wanted(0)) write_frame(0);
   step_marks_.push_back(m_.mark());
   const StopSignals signals;

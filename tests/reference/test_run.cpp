@@ -487,3 +487,19 @@ TEST(RunEndToEnd3D, SubstepAboveRedoesStepsThatEndAboveTheThreshold) {
   EXPECT_EQ(split_rows[0], 0);  // nothing inverted: no recovery without the option
   EXPECT_GT(split_rows[1], 0);
 }
+
+// A run that stops on an error after it started (here: frame 3 cannot be written, a
+// directory is in its place) exits 2 and says "error" in summary.json, not "running".
+TEST(RunEndToEnd, AnErrorAfterTheStartIsInTheSummary) {
+  const fs::path dir = scratch("error_status");
+  fs::create_directories(dir / "frames" / "step_00003.vtu");
+  RunOptions o;
+  o.mesh = "builtin:rect";
+  o.steps = 5;
+  o.out = dir.string();
+  o.quiet = true;
+  EXPECT_EQ(cmd_run(o), 2);
+  const std::string summary = slurp(dir / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"error\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"steps_completed\": 2"), std::string::npos) << summary;
+}
