@@ -94,37 +94,6 @@ Link vertex_link(const Mesh<3>& m, VId v) {
   return l;
 }
 
-// The boundary neighbours u of v whose edge v-u is a crease: its two boundary facets are
-// not coplanar, in world or in material space.
-std::vector<VId> crease_neighbours_of(const Mesh<3>& m, VId v) {
-  std::vector<std::pair<VId, Facet<3>>> by_edge;
-  for (EId e : m.incident(v)) {
-    const int lv = m.local_index(e, v);
-    for (int i = 0; i < 4; ++i)
-      if (i != lv && m.neighbor(e, i) == kNone) {
-        const Facet<3> f = m.facet(e, i);
-        for (VId u : f)
-          if (u != v) by_edge.emplace_back(u, f);
-      }
-  }
-  std::sort(by_edge.begin(), by_edge.end());
-  std::vector<VId> out;
-  for (std::size_t a = 0; a + 1 < by_edge.size(); ++a) {
-    if (by_edge[a].first != by_edge[a + 1].first) continue;
-    const Facet<3>& f = by_edge[a].second;
-    VId other = kNone;
-    for (VId w : by_edge[a + 1].second)
-      if (std::find(f.begin(), f.end(), w) == f.end()) other = w;
-    bool crease = false;
-    for (Space sp : {Space::world, Space::material})
-      crease =
-          crease || pred::orient3d(m.position(sp, f[0]).data(), m.position(sp, f[1]).data(),
-                                   m.position(sp, f[2]).data(), m.position(sp, other).data()) != 0;
-    if (crease) out.push_back(by_edge[a].first);
-  }
-  return out;
-}
-
 }  // namespace
 
 template <>
@@ -157,7 +126,7 @@ Reason Remesher<3>::can_contract_edge(VId keep, VId gone) const {
       // planes (world and material hold the facets in groups of three).
       if (!on_flat_pieces<3>(world) || !on_flat_pieces<3>(material))
         return Reason::boundary_not_flat;
-      const std::vector<VId> creases = crease_neighbours_of(m_, gone);
+      const std::vector<VId> creases = crease_neighbours(m_, gone);
       if (creases.size() != 2 || std::find(creases.begin(), creases.end(), keep) == creases.end())
         return Reason::boundary_not_flat;
     }

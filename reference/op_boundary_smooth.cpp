@@ -33,21 +33,6 @@ namespace revmesh {
 
 namespace {
 
-// The vertices of v's boundary facets (v included), sorted.
-template <int D>
-std::vector<VId> boundary_patch(const Mesh<D>& m, VId v) {
-  std::vector<VId> out;
-  for (EId e : m.incident(v)) {
-    const int lv = m.local_index(e, v);
-    for (int i = 0; i <= D; ++i)
-      if (i != lv && m.neighbor(e, i) == kNone)
-        for (VId w : m.facet(e, i)) out.push_back(w);
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
-
 // v's boundary facets, as consecutive groups of D vertices.
 template <int D>
 std::vector<VId> boundary_facets(const Mesh<D>& m, VId v) {
@@ -61,6 +46,15 @@ std::vector<VId> boundary_facets(const Mesh<D>& m, VId v) {
   return out;
 }
 
+// The vertices of v's boundary facets (v included), sorted.
+template <int D>
+std::vector<VId> boundary_patch(const Mesh<D>& m, VId v) {
+  std::vector<VId> out = boundary_facets<D>(m, v);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 // Whether v's boundary facets, with v at `at` (if given), lie on the flat pieces the
 // checker accepts: one exact line (2D), at most two exact planes (3D).
 template <int D>
@@ -71,8 +65,21 @@ bool flat_with(const Mesh<D>& m, const std::vector<VId>& facets, Space sp, const
   return on_flat_pieces<D>(pts);
 }
 
-// The boundary neighbours u of v whose edge v-u is a crease (3D): its two boundary facets
-// are not coplanar, in either space.
+// Sets the coordinates of p that every patch point shares exactly (the flat piece is
+// perpendicular to those axes) to the shared value.
+template <int D>
+void snap(const Mesh<D>& m, const std::vector<VId>& patch, Space sp, Point<D>& p) {
+  for (int k = 0; k < D; ++k) {
+    const double x = m.position(sp, patch[0])[k];
+    bool shared = true;
+    for (VId w : patch) shared = shared && m.position(sp, w)[k] == x;
+    if (shared) p[k] = x;
+  }
+}
+
+}  // namespace
+
+// (remesher.hpp)
 std::vector<VId> crease_neighbours(const Mesh<3>& m, VId v) {
   std::vector<std::pair<VId, std::array<VId, 3>>> by_edge;  // (u, facet)
   for (EId e : m.incident(v)) {
@@ -102,20 +109,6 @@ std::vector<VId> crease_neighbours(const Mesh<3>& m, VId v) {
   }
   return out;
 }
-
-// Sets the coordinates of p that every patch point shares exactly (the flat piece is
-// perpendicular to those axes) to the shared value.
-template <int D>
-void snap(const Mesh<D>& m, const std::vector<VId>& patch, Space sp, Point<D>& p) {
-  for (int k = 0; k < D; ++k) {
-    const double x = m.position(sp, patch[0])[k];
-    bool shared = true;
-    for (VId w : patch) shared = shared && m.position(sp, w)[k] == x;
-    if (shared) p[k] = x;
-  }
-}
-
-}  // namespace
 
 template <int D>
 typename Remesher<D>::SmoothingPlan Remesher<D>::plan_boundary_smoothing(VId v) const {

@@ -179,6 +179,11 @@ class RejectionMemory {
   std::uint64_t clock_ = 1, forget_before_ = 1;
 };
 
+// The boundary neighbours u of v whose edge v-u is a crease (3D): its two boundary facets
+// are not coplanar, in world or in material space (op_boundary_smooth.cpp). Boundary
+// smoothing and contraction along a feature edge use it.
+std::vector<VId> crease_neighbours(const Mesh<3>& m, VId v);
+
 // An invariant violated inside revmesh: a bug (exit code 3).
 class InvariantViolation : public std::runtime_error {
  public:
