@@ -826,6 +826,17 @@ std::vector<std::pair<Facet<D>, int>> region_boundary(const std::vector<Simplex<
   return out;
 }
 
+// Three points in 3D on one line, exactly: every projection onto a coordinate plane is
+// collinear too (and then no plane is spanned).
+bool collinear3(const double* a, const double* b, const double* c) {
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    const double x[3][2] = {{a[i], a[j]}, {b[i], b[j]}, {c[i], c[j]}};
+    if (pred::orient2d(x[0], x[1], x[2]) != 0) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 template <int D>
@@ -846,15 +857,7 @@ bool exactly_flat(const std::vector<const double*>& pts) {
         const double* a = pts[0];
         const double* b = pts[j];
         const double* c = pts[k];
-        const bool collinear = [&] {
-          const double xy[3][2] = {{a[0], a[1]}, {b[0], b[1]}, {c[0], c[1]}};
-          const double yz[3][2] = {{a[1], a[2]}, {b[1], b[2]}, {c[1], c[2]}};
-          const double xz[3][2] = {{a[0], a[2]}, {b[0], b[2]}, {c[0], c[2]}};
-          return pred::orient2d(xy[0], xy[1], xy[2]) == 0 &&
-                 pred::orient2d(yz[0], yz[1], yz[2]) == 0 &&
-                 pred::orient2d(xz[0], xz[1], xz[2]) == 0;
-        }();
-        if (collinear) continue;
+        if (collinear3(a, b, c)) continue;
         for (const double* p : pts)
           if (pred::orient3d(a, b, c, p) != 0) return false;
         return true;
@@ -870,14 +873,6 @@ bool on_flat_pieces(const std::vector<const double*>& pts) {
   if constexpr (D == 2) {
     return exactly_flat<2>(pts);
   } else {
-    auto collinear = [](const double* a, const double* b, const double* c) {
-      for (int i = 0; i < 3; ++i) {
-        const int j = (i + 1) % 3;
-        const double x[3][2] = {{a[i], a[j]}, {b[i], b[j]}, {c[i], c[j]}};
-        if (pred::orient2d(x[0], x[1], x[2]) != 0) return false;
-      }
-      return true;
-    };
     const double* plane[2][3] = {{nullptr, nullptr, nullptr}, {nullptr, nullptr, nullptr}};
     int planes = 0;
     auto on = [](const double* const* pl, const double* q) {
@@ -887,7 +882,7 @@ bool on_flat_pieces(const std::vector<const double*>& pts) {
     // a collinear one must lie on a plane found from the others).
     for (std::size_t f = 0; f + 2 < pts.size(); f += 3) {
       const double* const* q = pts.data() + f;
-      if (collinear(q[0], q[1], q[2])) continue;
+      if (collinear3(q[0], q[1], q[2])) continue;
       bool found = false;
       for (int k = 0; k < planes && !found; ++k)
         found = on(plane[k], q[0]) && on(plane[k], q[1]) && on(plane[k], q[2]);
@@ -979,15 +974,7 @@ bool closed_on_each_plane(const std::vector<SignedFacet<D>>& facets) {
             pred::orient2d(rep[g]->p[0], rep[g]->p[1], f.p[1]) == 0)
           group = static_cast<int>(g);
     } else {
-      // Collinear points span no plane: every projection onto a coordinate plane is too.
-      bool collinear = true;
-      for (int i = 0; i < 3 && collinear; ++i) {
-        const int j = (i + 1) % 3;
-        const double x[3][2] = {
-            {f.p[0][i], f.p[0][j]}, {f.p[1][i], f.p[1][j]}, {f.p[2][i], f.p[2][j]}};
-        collinear = pred::orient2d(x[0], x[1], x[2]) == 0;
-      }
-      if (collinear) return false;
+      if (collinear3(f.p[0], f.p[1], f.p[2])) return false;  // spans no plane
       for (std::size_t g = 0; g < rep.size() && group < 0; ++g) {
         bool on = true;
         for (const double* q : f.p)
