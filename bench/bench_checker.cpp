@@ -4,8 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include "invariants/checker.hpp"
-#include "reference/convert.hpp"
-#include "reference/generate.hpp"
+#include "reference/generate/generate.hpp"
+#include "reference/io/convert.hpp"
 
 using namespace revmesh;
 

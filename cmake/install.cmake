@@ -5,7 +5,7 @@
 # Included from the top-level CMakeLists.txt after the targets exist:
 #   include(cmake/install.cmake)
 #
-# Headers keep their source paths under include/revmesh/ ("reference/mesh.hpp",
+# Headers keep their source paths under include/revmesh/ ("reference/mesh/mesh.hpp",
 # "predicates/predicates.hpp", "invariants/checker.hpp"), which the targets' INSTALL_INTERFACE
 # include directory include/revmesh makes work; the oracle API is <revmesh/oracle.hpp>.
 include(GNUInstallDirs)

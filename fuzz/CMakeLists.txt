@@ -20,10 +20,10 @@ if(REVMESH_LIBFUZZER)
     -fno-omit-frame-pointer)
   # The readers and writers themselves, instrumented for coverage (no GMP/CGAL needed).
   add_library(revmesh_fuzz_io OBJECT
-    ${PROJECT_SOURCE_DIR}/reference/io.cpp ${PROJECT_SOURCE_DIR}/reference/io_vtu.cpp
-    ${PROJECT_SOURCE_DIR}/reference/io_vtk.cpp
-    ${PROJECT_SOURCE_DIR}/reference/io_msh.cpp ${PROJECT_SOURCE_DIR}/reference/io_medit.cpp
-    ${PROJECT_SOURCE_DIR}/reference/io_tetgen.cpp)
+    ${PROJECT_SOURCE_DIR}/reference/io/io.cpp ${PROJECT_SOURCE_DIR}/reference/io/io_vtu.cpp
+    ${PROJECT_SOURCE_DIR}/reference/io/io_vtk.cpp
+    ${PROJECT_SOURCE_DIR}/reference/io/io_msh.cpp ${PROJECT_SOURCE_DIR}/reference/io/io_medit.cpp
+    ${PROJECT_SOURCE_DIR}/reference/io/io_tetgen.cpp)
   target_include_directories(revmesh_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR})
   target_compile_options(revmesh_fuzz_io PUBLIC -fsanitize=fuzzer-no-link ${REVMESH_FUZZ_FLAGS})
   # pugixml (the .vtu XML) is Debian's build, not instrumented: coverage guides the reader only.

@@ -12,7 +12,7 @@
 //   tiny        jitter by multiples of 2^-50: near-degenerate for plain doubles
 //   anisotropic one axis scaled by 1e-3 or 1e3: very flat / needle-like elements
 //   delaunay    (one case in five) the Delaunay mesh of the unit square / cube corners
-//               and random points on a 1/16 lattice (CGAL, reference/delaunay.cpp)
+//               and random points on a 1/16 lattice (CGAL, reference/generate/delaunay.cpp)
 // Jitter bound: a grid element has edge vectors of length <= sqrt(D) and |det| >= 1; a
 // jitter of 1/16 per coordinate changes each edge vector by at most 2·sqrt(D)/16, which
 // keeps the determinant positive in 2D and 3D (checked anyway: a generated mesh that is
@@ -25,10 +25,10 @@
 #include <sstream>
 #include <string>
 
-#include "reference/convert.hpp"
-#include "reference/delaunay.hpp"
-#include "reference/generate.hpp"
-#include "reference/mesh.hpp"
+#include "reference/generate/delaunay.hpp"
+#include "reference/generate/generate.hpp"
+#include "reference/io/convert.hpp"
+#include "reference/mesh/mesh.hpp"
 
 namespace revmesh::fuzz {
 

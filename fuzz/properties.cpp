@@ -14,10 +14,10 @@
 
 #include "fuzz/generators.hpp"
 #include "invariants/checker.hpp"
-#include "reference/footprint.hpp"
-#include "reference/io.hpp"
-#include "reference/remesher.hpp"
-#include "reference/run.hpp"
+#include "reference/io/io.hpp"
+#include "reference/mesh/footprint.hpp"
+#include "reference/remesh/remesher.hpp"
+#include "reference/run/run.hpp"
 
 using namespace revmesh;
 using namespace revmesh::fuzz;

@@ -28,7 +28,7 @@
 #include <typeinfo>
 #include <vector>
 
-#include "reference/io.hpp"
+#include "reference/io/io.hpp"
 
 namespace revmesh::fuzz {
 

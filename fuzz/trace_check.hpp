@@ -13,9 +13,9 @@
 #include <string>
 #include <string_view>
 
-#include "reference/convert.hpp"
-#include "reference/generate.hpp"
-#include "reference/replay.hpp"
+#include "reference/generate/generate.hpp"
+#include "reference/io/convert.hpp"
+#include "reference/replay/replay.hpp"
 
 namespace revmesh::fuzz {
 

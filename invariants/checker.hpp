@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "predicates/predicates.hpp"
-#include "reference/footprint.hpp"
-#include "reference/mesh.hpp"
+#include "reference/mesh/footprint.hpp"
+#include "reference/mesh/mesh.hpp"
 
 namespace revmesh {
 

@@ -1,6 +1,6 @@
 // The C++ half of the Python module `revmesh` (python/revmesh/__init__.py is the other):
 // numpy arrays in, JSON text and arrays out, on the same library as the command line.
-// Reports are the command line's own (reference/reports.hpp); the Python half turns their
+// Reports are the command line's own (reference/replay/reports.hpp); the Python half turns their
 // JSON into dicts.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -12,13 +12,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "reference/convert.hpp"
-#include "reference/io.hpp"
-#include "reference/mesh_generators.hpp"
-#include "reference/replay.hpp"
-#include "reference/reports.hpp"
-#include "reference/run.hpp"
-#include "reference/trace.hpp"
+#include "reference/generate/mesh_generators.hpp"
+#include "reference/io/convert.hpp"
+#include "reference/io/io.hpp"
+#include "reference/replay/replay.hpp"
+#include "reference/replay/reports.hpp"
+#include "reference/replay/trace.hpp"
+#include "reference/run/run.hpp"
 
 namespace py = pybind11;
 using namespace revmesh;

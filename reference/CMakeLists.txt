@@ -2,8 +2,9 @@
 # .vtu files (Debian's libpugixml-dev; its package config defines pugixml::pugixml).
 find_package(pugixml 1.11 REQUIRED)
 add_library(revmesh_core
-  io.cpp io_vtu.cpp io_vtk.cpp io_msh.cpp io_medit.cpp io_tetgen.cpp
-  quality.cpp generate.cpp print_error.cpp)
+  mesh/quality.cpp
+  io/io.cpp io/io_vtu.cpp io/io_vtk.cpp io/io_msh.cpp io/io_medit.cpp io/io_tetgen.cpp
+  generate/generate.cpp)
 target_include_directories(revmesh_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/revmesh>)
 target_link_libraries(revmesh_core PUBLIC revmesh_predicates Eigen3::Eigen PRIVATE ZLIB::ZLIB
@@ -11,8 +12,8 @@ target_link_libraries(revmesh_core PUBLIC revmesh_predicates Eigen3::Eigen PRIVA
 set_target_properties(revmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The revmesh command.
-add_executable(revmesh cli.cpp cmd_check.cpp cmd_generate.cpp experiment.cpp cmd_replay.cpp
-  cmd_view.cpp)
+add_executable(revmesh cli/cli.cpp cli/cmd_check.cpp cli/cmd_generate.cpp cli/experiment.cpp
+  cli/cmd_replay.cpp cli/cmd_view.cpp)
 # Where `revmesh experiment` finds scripts/plot_experiment.py (REVMESH_SCRIPTS overrides).
 target_compile_definitions(revmesh PRIVATE REVMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI11
@@ -27,9 +28,14 @@ add_custom_target(revmesh_version_info
   BYPRODUCTS ${revmesh_version_cpp} VERBATIM)
 
 # The remesher: journal-driven operations, passes, deformations, the run driver.
-add_library(revmesh_remesh ${revmesh_version_cpp} remesher.cpp passes.cpp op_flip.cpp op_contract.cpp op_insert.cpp
-  op_smooth.cpp op_boundary_smooth.cpp op3_flip.cpp op3_flip22.cpp op3_split.cpp op3_face_removal.cpp op3_contract.cpp op3_insert.cpp deform.cpp trace.cpp run.cpp replay.cpp
-  reports.cpp oracle.cpp)
+add_library(revmesh_remesh ${revmesh_version_cpp}
+  remesh/remesher.cpp remesh/passes.cpp
+  remesh/ops/op_flip.cpp remesh/ops/op_contract.cpp remesh/ops/op_insert.cpp
+  remesh/ops/op_smooth.cpp remesh/ops/op_boundary_smooth.cpp
+  remesh/ops/op3_flip.cpp remesh/ops/op3_flip22.cpp remesh/ops/op3_split.cpp
+  remesh/ops/op3_face_removal.cpp remesh/ops/op3_contract.cpp remesh/ops/op3_insert.cpp
+  replay/trace.cpp replay/replay.cpp replay/reports.cpp replay/oracle.cpp
+  run/deform.cpp run/run.cpp run/print_error.cpp)
 target_link_libraries(revmesh_remesh PUBLIC revmesh_invariants revmesh_core PRIVATE nlohmann_json::nlohmann_json
   simdjson::simdjson OpenSSL::Crypto)
 # include/revmesh/oracle.hpp, the oracle API, is included as <revmesh/oracle.hpp>.
@@ -42,6 +48,6 @@ target_link_libraries(revmesh PRIVATE revmesh_remesh)
 # Random valid meshes for property tests (mesh_generators.hpp): the Python module's
 # generate() and strategies, and the RapidCheck instances of <revmesh/rapidcheck.hpp>. Its
 # own library because CGAL's triangulations are costly to compile.
-add_library(revmesh_generators mesh_generators.cpp delaunay.cpp)
+add_library(revmesh_generators generate/mesh_generators.cpp generate/delaunay.cpp)
 target_link_libraries(revmesh_generators PUBLIC revmesh_invariants revmesh_core PRIVATE CGAL::CGAL)
 set_target_properties(revmesh_generators PROPERTIES POSITION_INDEPENDENT_CODE ON)

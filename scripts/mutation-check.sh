@@ -77,30 +77,30 @@ mutate predicates/predicates.cpp \
   return (x > 0) - (x < 0);"
 try "orientation predicates made inexact (plain double sign)"
 
-mutate reference/mesh_impl.hpp \
+mutate reference/mesh/mesh_impl.hpp \
   "      case RecordKind::set_world:
         for (int k = 0; k < D; ++k) world_[r.id][k] = data[k];" \
   "      case RecordKind::set_world:
         for (int k = 1; k < D; ++k) world_[r.id][k] = data[k];"
 try "undo does not restore the x coordinate of a world move"
 
-mutate reference/remesher.cpp \
+mutate reference/remesh/remesher.cpp \
   "if (cfg_.control_mesh && pred::orient<D>(m_.corners(Space::material, e).data()) <= 0)" \
   "if (false && cfg_.control_mesh && pred::orient<D>(m_.corners(Space::material, e).data()) <= 0)"
-mutate reference/op_smooth.cpp \
+mutate reference/remesh/ops/op_smooth.cpp \
   "      } else if (cfg_.control_mesh &&" \
   "      } else if (false && cfg_.control_mesh &&"
 try "material-space validity check skipped in the acceptance rule and smoothing"
 
-mutate reference/op_smooth.cpp \
+mutate reference/remesh/ops/op_smooth.cpp \
   "  if (m_.is_boundary_vertex(v)) return Reason::boundary_vertex;" \
   ""
-mutate reference/passes.cpp \
+mutate reference/remesh/passes.cpp \
   "    const Reason r = m_.is_boundary_vertex(v) ? smooth_boundary_vertex(v) : smooth_vertex(v);" \
   "    const Reason r = smooth_vertex(v);"
 try "boundary vertices smoothed like interior ones (anywhere in their star)"
 
-mutate reference/op3_contract.cpp \
+mutate reference/remesh/ops/op3_contract.cpp \
   "      common(lk.edges, lg.edges) != ring_edges.size() || common(lk.triangles, lg.triangles) != 0)
     return Reason::link_condition;" \
   "      common(lk.edges, lg.edges) != ring_edges.size() || common(lk.triangles, lg.triangles) != 0)
@@ -111,16 +111,16 @@ try "3D contraction without the link condition"
 
 # Rare: the nested flips of a 3D insertion are where such an edge can arise, so this one
 # gets 50,000 cases of the single-operation property (about 20 s).
-mutate reference/op3_flip.cpp \
+mutate reference/remesh/ops/op3_flip.cpp \
   "  if (m_.any_element_containing(de, 2)) return Reason::link_condition;" \
   ""
-mutate reference/op3_flip.cpp \
+mutate reference/remesh/ops/op3_flip.cpp \
   "      if (diagonal && m_.any_element_containing(pq, 2)) return refuse(Reason::link_condition);" \
   ""
-mutate reference/op3_flip.cpp \
+mutate reference/remesh/ops/op3_flip.cpp \
   "    if (m_.any_element_containing(face, 3)) return refuse(Reason::link_condition);" \
   ""
-mutate reference/op3_face_removal.cpp \
+mutate reference/remesh/ops/op3_face_removal.cpp \
   "  if (m_.any_element_containing(pq, 2)) {" \
   "  if (false) {"
 try "3D flips, face and edge removal may create an edge or face that already exists" \
@@ -129,28 +129,28 @@ try "3D flips, face and edge removal may create an edge or face that already exi
 # The operations that change the boundary (3D unless noted): each may do so only within
 # exactly flat pieces of it, and the checker (full mode, inside every operation) must see
 # any other change of the domain.
-mutate reference/op_boundary_smooth.cpp \
+mutate reference/remesh/ops/op_boundary_smooth.cpp \
   "  return on_flat_pieces<D>(pts);" \
   "  (void)pts;
   return true;"
 try "boundary smoothing (2D and 3D) without its flatness test"
 
-mutate reference/op3_contract.cpp \
+mutate reference/remesh/ops/op3_contract.cpp \
   "    if (!exactly_flat<3>(world) || !exactly_flat<3>(material)) {" \
   "    if (false) {"
 try "boundary contraction of a boundary vertex whose boundary is not one plane"
 
-mutate reference/op3_contract.cpp \
+mutate reference/remesh/ops/op3_contract.cpp \
   "    if (!on_boundary_edge) return Reason::boundary_vertex;" \
   ""
 try "boundary contraction of a boundary vertex into an interior one"
 
-mutate reference/op3_flip22.cpp \
+mutate reference/remesh/ops/op3_flip22.cpp \
   "                       m_.position(sp, r0).data(), m_.position(sp, r2).data()) != 0)" \
   "                       m_.position(sp, r0).data(), m_.position(sp, r2).data()) == 2)"
 try "2-2 flip of a boundary edge whose two boundary faces are not coplanar"
 
-mutate reference/op3_split.cpp \
+mutate reference/remesh/ops/op3_split.cpp \
   "    if (!on_flat_pieces<3>(pts)) {" \
   "    if (false) {"
 try "edge split of a boundary edge whose rounded midpoint leaves the boundary"

@@ -18,14 +18,14 @@ target_link_libraries(test_chebyshev PRIVATE revmesh_predicates GTest::gtest_mai
 target_include_directories(test_chebyshev PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_chebyshev PROPERTIES LABELS property DISCOVERY_TIMEOUT 60
   ENVIRONMENT "RC_PARAMS=seed=20261216 max_success=20000 verbose_progress=0")
-revmesh_test(test_io unit reference/test_io.cpp)
-revmesh_test(test_mesh unit reference/test_mesh.cpp reference/test_quality.cpp)
+revmesh_test(test_io unit reference/io/test_io.cpp)
+revmesh_test(test_mesh unit reference/mesh/test_mesh.cpp reference/mesh/test_quality.cpp)
 revmesh_test(test_checker unit invariants/test_checker.cpp)
-revmesh_test(test_ops2d unit reference/test_ops2d.cpp)
-revmesh_test(test_ops3d unit reference/test_ops3d.cpp)
-revmesh_test(test_run unit reference/test_run.cpp)
+revmesh_test(test_ops2d unit reference/remesh/test_ops2d.cpp)
+revmesh_test(test_ops3d unit reference/remesh/test_ops3d.cpp)
+revmesh_test(test_run unit reference/run/test_run.cpp)
 # The mesh generators and <revmesh/rapidcheck.hpp> (a RapidCheck property, fixed seed).
-add_executable(test_generators reference/test_generators.cpp)
+add_executable(test_generators reference/generate/test_generators.cpp)
 target_link_libraries(test_generators PRIVATE revmesh_generators GTest::gtest_main rapidcheck)
 target_include_directories(test_generators PRIVATE ${PROJECT_SOURCE_DIR}/include)
 gtest_discover_tests(test_generators PROPERTIES LABELS property DISCOVERY_TIMEOUT 60
@@ -44,7 +44,7 @@ add_test(NAME interop_check_agreement COMMAND ${PROJECT_SOURCE_DIR}/tests/intero
 set_tests_properties(interop_check_agreement PROPERTIES LABELS interop TIMEOUT 600)
 
 # Trace replay (reference/replay.*), `revmesh replay` and the oracle API.
-revmesh_test(test_replay unit reference/test_replay.cpp)
+revmesh_test(test_replay unit reference/replay/test_replay.cpp)
 add_dependencies(test_replay revmesh)  # the command-line tests run the revmesh binary
 
 # The installed package: cmake --install into a fresh prefix, then build and run the
@@ -57,20 +57,20 @@ if(REVMESH_PYTHON_ENV)  # sanitizer build: what python3 needs to load the module
   set_tests_properties(interop_install_consumer PROPERTIES ENVIRONMENT "REVMESH_PYTHON_ENV=${_env}")
 endif()
 # SIGINT / SIGTERM: a run finishes its step, writes its outputs and exits 130.
-add_test(NAME run_signals COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/run_signals.sh $<TARGET_FILE:revmesh>
+add_test(NAME run_signals COMMAND ${PROJECT_SOURCE_DIR}/tests/reference/cli/run_signals.sh $<TARGET_FILE:revmesh>
   ${CMAKE_CURRENT_BINARY_DIR}/run_signals)
 set_tests_properties(run_signals PROPERTIES LABELS unit TIMEOUT 120)
 # The quick chapter-5 experiments end to end, --dirichlet-form thesis and --version.
-add_test(NAME cli_experiments COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/experiments.sh $<TARGET_FILE:revmesh>
+add_test(NAME cli_experiments COMMAND ${PROJECT_SOURCE_DIR}/tests/reference/cli/experiments.sh $<TARGET_FILE:revmesh>
   ${CMAKE_CURRENT_BINARY_DIR}/cli_experiments)
 set_tests_properties(cli_experiments PROPERTIES LABELS unit TIMEOUT 300)
 # experiment --plan through GNU parallel -j2 and --collect: byte-identical to the serial runs.
-add_test(NAME cli_plan_parallel COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/plan_parallel.sh
+add_test(NAME cli_plan_parallel COMMAND ${PROJECT_SOURCE_DIR}/tests/reference/cli/plan_parallel.sh
   $<TARGET_FILE:revmesh> ${CMAKE_CURRENT_BINARY_DIR}/cli_plan_parallel)
 set_tests_properties(cli_plan_parallel PROPERTIES LABELS unit TIMEOUT 300)
 # scripts/slurm-plan.sh on a single-node Slurm started by the test (root; scripts/test.sh
 # --slurm installs slurm-wlm): label slurm, outside the default run.
-add_test(NAME slurm_plan COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/slurm_plan.sh
+add_test(NAME slurm_plan COMMAND ${PROJECT_SOURCE_DIR}/tests/reference/cli/slurm_plan.sh
   $<TARGET_FILE:revmesh> ${CMAKE_CURRENT_BINARY_DIR}/slurm_plan)
 set_tests_properties(slurm_plan PROPERTIES LABELS slurm TIMEOUT 600)
 add_test(NAME interop_run_gmsh_rect
@@ -90,7 +90,7 @@ set_tests_properties(interop_differential PROPERTIES LABELS interop TIMEOUT 600)
 # The trace viewer: its data and `revmesh view` (unit), and the page in headless Chromium
 # driven by puppeteer-core (label browser, in the default run; tests/viewer/browser_test.mjs
 # keeps each case's traces, page and screenshot.png under build/tests/viewer/CASE).
-revmesh_test(test_view unit reference/test_view.cpp ${PROJECT_SOURCE_DIR}/reference/cmd_view.cpp)
+revmesh_test(test_view unit reference/cli/test_view.cpp ${PROJECT_SOURCE_DIR}/reference/cli/cmd_view.cpp)
 target_link_libraries(test_view PRIVATE revmesh_viewer_page nlohmann_json::nlohmann_json)
 add_dependencies(test_view revmesh)
 if(REVMESH_VIEWER)
@@ -104,3 +104,7 @@ if(REVMESH_VIEWER)
     set_tests_properties(viewer_browser_${_case} PROPERTIES LABELS browser TIMEOUT 300)
   endforeach()
 endif()
+# The library's layers (docs/architecture.md): no layer uses one above it.
+add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/tests/reference/layers.sh ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/layers)
+set_tests_properties(layers PROPERTIES LABELS unit TIMEOUT 60)

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <vector>
 
-#include "reference/convert.hpp"
-#include "reference/generate.hpp"
-#include "reference/mesh.hpp"
+#include "reference/generate/generate.hpp"
+#include "reference/io/convert.hpp"
+#include "reference/mesh/mesh.hpp"
 
 namespace revmesh::fixtures {
 

@@ -6,7 +6,7 @@
 // build tree's copy; CMake runs both steps, see viewer/CMakeLists.txt). esbuild bundles
 // viewer/src/main.js with three.js into one minified script; the script is inlined into
 // viewer/src/page.html, and the page is split at the data placeholder into the two
-// strings revmesh::viewer_page::head() and tail() (reference/view.hpp). `revmesh view`
+// strings revmesh::viewer_page::head() and tail() (reference/cli/view.hpp). `revmesh view`
 // writes head, the data, tail. The page is pure ASCII, so that it can be a C++ literal
 // and embeds unchanged in any file.
 import { createRequire } from 'node:module';

@@ -1,5 +1,5 @@
 // The viewer page of a build configured with -DREVMESH_VIEWER=OFF (no Node.js): empty,
-// and `revmesh view` says so (reference/view.hpp).
+// and `revmesh view` says so (reference/cli/view.hpp).
 #include <string_view>
 
 namespace revmesh::viewer_page {

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "reference/mesh_generators.hpp"
+#include "reference/generate/mesh_generators.hpp"
 
 namespace revmesh::gen {
 

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <string>
 
-#include "reference/io.hpp"
+#include "reference/io/io.hpp"
 
 using namespace revmesh::io;
 

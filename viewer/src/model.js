@@ -1,6 +1,6 @@
 // The mesh as it is after each trace line, rebuilt from the data revmesh wrote.
 //
-// Everything here is bookkeeping of numbers computed in C++ (reference/cmd_view.cpp):
+// Everything here is bookkeeping of numbers computed in C++ (reference/cli/cmd_view.cpp):
 // which element slot holds which vertices, which elements are neighbours, where each
 // vertex is in both spaces, and each element's quality and energy. Applying a line
 // copies its data into these arrays; nothing is derived from coordinates. Like revmesh's

@@ -1,0 +1,182 @@
+// The footprint of a journal range: what a span of mutations did, as plain data.
+//
+// Elements removed (as they were) and added (as they are), vertices created, removed and
+// moved (with positions before and after). Changes undone inside the range cancel out.
+// This one description serves three clients: the invariant checker's per-operation
+// check (I2, I4), the trace writer (docs/trace-format.md), and replay.
+#pragma once
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <vector>
+
+#include "reference/mesh/mesh.hpp"
+
+namespace revmesh {
+
+template <int D>
+struct Footprint {
+  struct VertexState {
+    Point<D> world, material;
+  };
+  std::vector<Simplex<D>> removed;  // elements present before and gone after
+  std::vector<Simplex<D>> added;    // elements present after and not before
+  std::vector<VId> new_vertices;    // created in the range and alive after
+  std::vector<VId> moved;           // alive before and after, some position changed
+  std::vector<VId> removed_vertices;
+  // The slots of `removed` and `added`, in the same order (an added element may reuse a
+  // slot the range freed).
+  std::vector<EId> removed_ids, added_ids;
+  // Positions before the range of every moved or removed vertex.
+  std::map<VId, VertexState> before;
+
+  bool empty() const {
+    return removed.empty() && added.empty() && new_vertices.empty() && moved.empty() &&
+           removed_vertices.empty();
+  }
+  // Position of v before the range (v must have existed then).
+  const Point<D>& position_before(const Mesh<D>& m, Space s, VId v) const {
+    auto it = before.find(v);
+    if (it == before.end()) return m.position(s, v);
+    return s == Space::world ? it->second.world : it->second.material;
+  }
+};
+
+// Footprint of the journal records from `begin` to the end of m's journal.
+template <int D>
+Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
+  Footprint<D> fp;
+  const auto& j = m.journal();
+  std::vector<EId> added_ids;  // element slots created in the range (may repeat)
+  std::vector<VId> new_ids;
+  auto erase_one = [](std::vector<std::int32_t>& v, std::int32_t x) {
+    auto it = std::find(v.begin(), v.end(), x);
+    if (it == v.end()) return false;
+    v.erase(it);
+    return true;
+  };
+  // Positions are recorded as they were *before* the range, so walk the records
+  // backwards: the oldest record of a vertex is the last one we apply.
+  for (std::size_t k = j.size(); k-- > begin;) {
+    const Record& r = j[k];
+    const double* p = j.payload(r);
+    if (r.kind == RecordKind::set_world || r.kind == RecordKind::set_material ||
+        r.kind == RecordKind::remove_vertex) {
+      auto it = fp.before.find(r.id);
+      typename Footprint<D>::VertexState st =
+          it != fp.before.end()
+              ? it->second
+              : typename Footprint<D>::VertexState{m.world(r.id), m.material(r.id)};
+      if (r.kind == RecordKind::set_world) std::copy(p, p + D, st.world.begin());
+      if (r.kind == RecordKind::set_material) std::copy(p, p + D, st.material.begin());
+      if (r.kind == RecordKind::remove_vertex) {
+        std::copy(p, p + D, st.world.begin());
+        std::copy(p + D, p + 2 * D, st.material.begin());
+      }
+      fp.before[r.id] = st;
+    }
+  }
+  for (std::size_t k = begin; k < j.size(); ++k) {
+    const Record& r = j[k];
+    const double* p = j.payload(r);
+    switch (r.kind) {
+      case RecordKind::add_element:
+        added_ids.push_back(r.id);
+        break;
+      case RecordKind::remove_element:
+        if (!erase_one(added_ids, r.id)) {
+          Simplex<D> s;
+          for (int i = 0; i <= D; ++i) s[i] = static_cast<VId>(p[i]);
+          fp.removed.push_back(s);
+          fp.removed_ids.push_back(r.id);
+        }
+        break;
+      case RecordKind::add_vertex:
+      case RecordKind::revive_vertex:
+        new_ids.push_back(r.id);
+        break;
+      case RecordKind::remove_vertex:
+        if (!erase_one(new_ids, r.id)) fp.removed_vertices.push_back(r.id);
+        break;
+      default:
+        break;
+    }
+  }
+  for (EId e : added_ids) fp.added.push_back(m.element(e));
+  fp.added_ids = added_ids;
+  fp.new_vertices = new_ids;
+  // Created vertices have no "before"; a removed-then-recreated slot is both.
+  for (VId v : new_ids) {
+    if (std::find(fp.removed_vertices.begin(), fp.removed_vertices.end(), v) ==
+        fp.removed_vertices.end())
+      fp.before.erase(v);
+  }
+  auto same = [](const Point<D>& a, const Point<D>& b) {
+    return std::memcmp(a.data(), b.data(), sizeof a) == 0;
+  };
+  for (const auto& [v, st] : fp.before) {
+    if (!m.vertex_alive(v)) continue;
+    if (std::find(new_ids.begin(), new_ids.end(), v) != new_ids.end()) continue;
+    if (!same(st.world, m.world(v)) || !same(st.material, m.material(v))) fp.moved.push_back(v);
+  }
+  return fp;
+}
+
+// What a journal range touched, as the mesh is now, for check_region: every alive
+// element added in the range or containing a vertex that moved; the vertices whose stars
+// gained or lost elements; the vertices whose stars only moved. In one pass over the
+// records, without building a footprint (a whole remeshing step may hold many thousands
+// of records). Each list sorted, without repeats.
+template <int D>
+struct Touched {
+  std::vector<EId> elements;
+  std::vector<VId> stars_changed, stars_moved;
+};
+
+template <int D>
+Touched<D> touched_since(const Mesh<D>& m, std::size_t begin) {
+  const auto& j = m.journal();
+  Touched<D> t;
+  std::vector<VId> moved;
+  for (std::size_t k = begin; k < j.size(); ++k) {
+    const Record& r = j[k];
+    switch (r.kind) {
+      case RecordKind::add_element:
+        if (m.element_alive(r.id)) {
+          t.elements.push_back(r.id);
+          for (VId v : m.element(r.id)) t.stars_changed.push_back(v);
+        }
+        break;
+      case RecordKind::remove_element: {
+        const double* p = j.payload(r);
+        for (int i = 0; i <= D; ++i) t.stars_changed.push_back(static_cast<VId>(p[i]));
+        break;
+      }
+      case RecordKind::set_world:
+      case RecordKind::set_material:
+        moved.push_back(r.id);
+        break;
+      default:
+        break;
+    }
+  }
+  auto sort_unique = [](auto& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+  sort_unique(moved);
+  for (VId v : moved) {
+    if (!m.vertex_alive(v)) continue;
+    for (EId e : m.incident(v)) {
+      t.elements.push_back(e);
+      for (VId w : m.element(e)) t.stars_moved.push_back(w);
+    }
+  }
+  sort_unique(t.elements);
+  sort_unique(t.stars_changed);
+  sort_unique(t.stars_moved);
+  return t;
+}
+
+}  // namespace revmesh

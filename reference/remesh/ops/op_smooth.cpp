@@ -1,0 +1,204 @@
+// Vertex smoothing (2D and 3D): an interior vertex v moves towards a target, to the best
+// of the points v + s (target - v) for s = 1, 1/2, 1/4, 1/8 (a short line search along
+// that direction). The target is
+//   2D: the average of v's neighbours (Laplacian smoothing);
+//   3D: the Chebyshev centre of v's star (thesis section 4.4.3): the centre of the
+//       largest ball inside the polyhedron bounded by the faces opposite v, i.e. the
+//       point deepest inside the region where v may go and keep every tet positive.
+//
+//      x---x---x             x---x---x
+//      |  /|\  |             |\  |  /|
+//      | / | \ |    ==>      | \ | / |       same elements, v moved
+//      x---v---x             x---v---x
+//
+// The material position follows by barycentric interpolation, through the world
+// element of v's star (before the move) that contains the new world position.
+// Precondition: v is interior (boundary vertices never move); the target lies in v's
+//   star in world space.
+// Postcondition: same connectivity; every element of the star positive in both spaces
+//   and the worst one strictly better (judged by attempt()).
+// Inverse: moving v back (undone through the journal).
+//
+// The move is planned without touching the mesh (plan_smoothing), from v's star given as
+// simplices: the star as it is, or as an enclosing operation would leave it (a
+// contraction plans the smoothing of its kept vertex before it collapses anything). The
+// star is taken in a canonical order (its simplices sorted), so that the plan depends on
+// the star's elements and positions only, not on element ids.
+#include <algorithm>
+#include <limits>
+
+#include "predicates/chebyshev.hpp"
+#include "predicates/predicates.hpp"
+#include "reference/mesh/barycentric.hpp"
+#include "reference/remesh/remesher.hpp"
+
+namespace revmesh {
+
+namespace {
+
+// Corner pointers of simplex s in space sp, with vertex v at position at (if given).
+template <int D>
+std::array<const double*, D + 1> corners_with(const Mesh<D>& m, const Simplex<D>& s, Space sp,
+                                              VId v, const double* at) {
+  std::array<const double*, D + 1> p;
+  for (int i = 0; i <= D; ++i) p[i] = (s[i] == v && at) ? at : m.position(sp, s[i]).data();
+  return p;
+}
+
+}  // namespace
+
+template <int D>
+Reason Remesher<D>::can_smooth_vertex(VId v) const {
+  if (!m_.vertex_alive(v) || m_.incident(v).empty()) return Reason::no_such_edge;
+  if (m_.is_boundary_vertex(v)) return Reason::boundary_vertex;
+  return Reason::ok;
+}
+
+template <>
+bool Remesher<2>::smoothing_target(VId v, const std::vector<Simplex<2>>& star,
+                                   Point<2>& avg) const {
+  std::vector<VId> nb;
+  for (const auto& s : star)
+    for (VId w : s)
+      if (w != v) nb.push_back(w);
+  std::sort(nb.begin(), nb.end());
+  nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+  avg = {0, 0};
+  for (VId w : nb)
+    for (int k = 0; k < 2; ++k) avg[k] += m_.world(w)[k] / nb.size();
+  return !nb.empty();
+}
+
+template <>
+bool Remesher<3>::smoothing_target(VId v, const std::vector<Simplex<3>>& star,
+                                   Point<3>& centre) const {
+  // Each face f opposite v, ordered so that (f, v) is positive, bounds the half-space
+  // n_f·x >= n_f·f0 with n_f = (f1 - f0) x (f2 - f0): the side where v keeps its tet
+  // positive.
+  thread_local std::vector<pred::HalfSpace<3>> h;
+  h.clear();
+  Point<3> lo = m_.world(v), hi = m_.world(v);
+  for (const auto& s : star) {
+    const int lv = static_cast<int>(std::find(s.begin(), s.end(), v) - s.begin());
+    const Facet<3> f = facet_of<3>(s, lv);
+    const Point<3>&p0 = m_.world(f[0]), &p1 = m_.world(f[1]), &p2 = m_.world(f[2]);
+    const double u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    const double w[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    pred::HalfSpace<3> hs;
+    hs.n = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    hs.b = hs.n[0] * p0[0] + hs.n[1] * p0[1] + hs.n[2] * p0[2];
+    h.push_back(hs);
+    for (VId x : f)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], m_.world(x)[k]);
+        hi[k] = std::max(hi[k], m_.world(x)[k]);
+      }
+  }
+  const auto c = pred::chebyshev_centre<3>(h, lo, hi);
+  if (!c.found) return false;
+  centre = c.centre;
+  return true;
+}
+
+template <int D>
+typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
+    VId v, std::vector<Simplex<D>> star) const {
+  std::sort(star.begin(), star.end());
+  SmoothingPlan plan;
+  Point<D> target;
+  if (!smoothing_target(v, star, target)) {
+    plan.reason = Reason::degenerate;
+    return plan;
+  }
+  plan.reason = Reason::outside_star;  // the most informative failure seen
+  const Point<D> x = m_.world(v);
+  bool found = false;
+  for (double s : {1.0, 0.5, 0.25, 0.125}) {
+    Point<D> world;
+    for (int k = 0; k < D; ++k) world[k] = x[k] + s * (target[k] - x[k]);
+    // The material position: through the star's world element (v where it is now) that
+    // contains the candidate.
+    Point<D> material{};
+    bool inside = false;
+    for (const auto& el : star) {
+      double lambda[D + 1];
+      if (!barycentric_in<D>(corners_with(m_, el, Space::world, v, nullptr).data(), world.data(),
+                             lambda))
+        continue;
+      for (int i = 0; i <= D; ++i)
+        for (int k = 0; k < D; ++k) material[k] += lambda[i] * m_.material(el[i])[k];
+      inside = true;
+      break;
+    }
+    if (!inside) continue;
+    bool valid = true;
+    double worst = std::numeric_limits<double>::infinity();
+    for (const auto& el : star) {
+      const auto w = corners_with(m_, el, Space::world, v, world.data());
+      const auto mat = corners_with(m_, el, Space::material, v, material.data());
+      if (pred::orient<D>(w.data()) <= 0) {
+        valid = false;
+        plan.reason = Reason::inverted_world;
+      } else if (cfg_.control_mesh && pred::orient<D>(mat.data()) <= 0) {
+        valid = false;
+        plan.reason = Reason::inverted_material;
+      }
+      if (!valid) break;
+      worst = std::min(worst, measure_.goodness_of(measure_.value_of(w.data(), mat.data())));
+    }
+    if (valid && worst > plan.worst) {
+      plan.world = world;
+      plan.material = material;
+      plan.worst = worst;
+      found = true;
+    }
+  }
+  if (found) plan.reason = Reason::ok;
+  return plan;
+}
+
+template <int D>
+std::vector<Simplex<D>> Remesher<D>::star_simplices(VId v) const {
+  std::vector<Simplex<D>> star;
+  star.reserve(m_.incident(v).size());
+  for (EId e : m_.incident(v)) star.push_back(m_.element(e));
+  return star;
+}
+
+template <int D>
+Reason Remesher<D>::smooth_vertex(VId v) {
+  // Everything below depends only on v's star (RejectionMemory).
+  const RejectionMemory::Key key{Op::smoothing, {v, kNone, kNone}};
+  Reason why;
+  if (recalled(key, why)) return why;
+  why = can_smooth_vertex(v);
+  if (why != Reason::ok) {
+    note(Op::smoothing, why);
+    return remembered(key, why);
+  }
+  const SmoothingPlan plan = plan_smoothing(v, star_simplices(v));
+  if (plan.reason != Reason::ok) {
+    note(Op::smoothing, plan.reason);
+    return remembered(key, plan.reason);
+  }
+  return remembered(key, attempt(Op::smoothing, [&] {
+                      m_.set_world(v, plan.world);
+                      m_.set_material(v, plan.material);
+                      return Reason::ok;
+                    }));
+}
+
+template Reason Remesher<2>::can_smooth_vertex(VId) const;
+template Reason Remesher<3>::can_smooth_vertex(VId) const;
+template
+    typename Remesher<2>::SmoothingPlan Remesher<2>::plan_smoothing(VId,
+                                                                    std::vector<Simplex<2>>) const;
+template
+    typename Remesher<3>::SmoothingPlan Remesher<3>::plan_smoothing(VId,
+                                                                    std::vector<Simplex<3>>) const;
+template std::vector<Simplex<2>> Remesher<2>::star_simplices(VId) const;
+template std::vector<Simplex<3>> Remesher<3>::star_simplices(VId) const;
+template Reason Remesher<2>::smooth_vertex(VId);
+template Reason Remesher<3>::smooth_vertex(VId);
+
+}  // namespace revmesh

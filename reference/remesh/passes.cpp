@@ -1,0 +1,223 @@
+// The passes and the loop: thesis Algorithms 1, 2, 9 (and the insertion, contraction
+// and smoothing passes). A is the working set of elements: it starts as one bad element
+// and gathers the elements each kept operation creates or changes. Ids in A may go
+// stale when elements disappear; every pass skips dead ones.
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "reference/remesh/remesher.hpp"
+
+namespace revmesh {
+
+namespace {
+template <int D>
+std::vector<std::pair<VId, VId>> edges_of(const Mesh<D>& m, const std::vector<EId>& A) {
+  std::vector<std::pair<VId, VId>> edges;
+  for (EId e : A) {
+    if (!m.element_alive(e)) continue;
+    const auto& s = m.element(e);
+    for (int i = 0; i <= D; ++i)
+      for (int j = i + 1; j <= D; ++j)
+        edges.emplace_back(std::min(s[i], s[j]), std::max(s[i], s[j]));
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+template <int D>
+void keep_alive_unique(const Mesh<D>& m, std::vector<EId>& A) {
+  std::sort(A.begin(), A.end());
+  A.erase(std::unique(A.begin(), A.end()), A.end());
+  A.erase(std::remove_if(A.begin(), A.end(), [&](EId e) { return !m.element_alive(e); }), A.end());
+}
+}  // namespace
+
+template <int D>
+void Remesher<D>::merge_touched(std::vector<EId>& A) const {
+  A.insert(A.end(), last_touched_.begin(), last_touched_.end());
+}
+
+// Algorithm 2 (2D): try to flip every edge of A; keep a flip only if it improves.
+// Algorithm 4 (3D): for every tet of A, try to remove each of its edges (3-2 flip or
+// edge removal); if none went, try to remove each of its faces (the better of a 2-3 flip
+// and a multi-face removal).
+template <int D>
+bool Remesher<D>::topological_pass(std::vector<EId>& A) {
+  bool changed = false;
+  if constexpr (D == 2) {
+    for (const auto& [a, b] : edges_of(m_, A)) {
+      const Reason r = flip_edge(a, b);
+      in_pass(Pass::topological, r);
+      if (r == Reason::ok) {
+        changed = true;
+        merge_touched(A);
+      }
+    }
+  } else {
+    const std::vector<EId> current = A;
+    for (EId t : current) {
+      if (!m_.element_alive(t)) continue;
+      const Simplex<3> s = m_.element(t);
+      bool removed = false;
+      for (int i = 0; i < 4 && !removed; ++i)
+        for (int j = i + 1; j < 4 && !removed; ++j) {
+          Reason r = remove_edge(s[i], s[j]);
+          // A boundary edge: its 2-2 flip, where its two boundary faces are coplanar.
+          if (r == Reason::boundary_edge) r = flip22(s[i], s[j]);
+          in_pass(Pass::topological, r);
+          removed = r == Reason::ok;
+        }
+      for (int i = 0; i < 4 && !removed; ++i) {
+        const Facet<3> f = m_.facet(t, i);
+        const Reason r = remove_face(f[0], f[1], f[2]);  // a 2-3 flip or a multi-face removal
+        in_pass(Pass::topological, r);
+        removed = r == Reason::ok;
+      }
+      if (removed) {
+        changed = true;
+        merge_touched(A);
+      }
+    }
+  }
+  keep_alive_unique(m_, A);
+  return changed;
+}
+
+// Contract every edge of A that still exists, in whichever direction is allowed first.
+template <int D>
+void Remesher<D>::contraction_pass(std::vector<EId>& A) {
+  for (const auto& [a, b] : edges_of(m_, A)) {
+    if (!m_.vertex_alive(a) || !m_.vertex_alive(b)) continue;
+    Reason r = contract_edge(a, b);
+    if (r != Reason::ok) r = contract_edge(b, a);
+    in_pass(Pass::contraction, r);
+    if (r == Reason::ok) merge_touched(A);
+  }
+  keep_alive_unique(m_, A);
+}
+
+// Algorithm 3: insert a vertex into every element of A that is still bad. In 3D the
+// bad elements seed one galaxy of stars (Algorithms 6 and 7), worst first.
+template <int D>
+void Remesher<D>::insertion_pass(std::vector<EId>& A) {
+  if constexpr (D == 3) {
+    std::vector<std::pair<double, EId>> bad;
+    for (EId t : A)
+      if (m_.element_alive(t)) {
+        const double g = measure_.goodness(m_, t);
+        if (is_bad_goodness(g)) bad.emplace_back(g, t);
+      }
+    std::sort(bad.begin(), bad.end());
+    std::vector<EId> seeds;
+    for (const auto& [g, t] : bad) seeds.push_back(t);
+    if (!seeds.empty()) {
+      const Reason r = insert_galaxy(seeds);
+      in_pass(Pass::insertion, r);
+      if (r == Reason::ok) merge_touched(A);
+    }
+  } else {
+    const std::vector<EId> current = A;
+    for (EId t : current) {
+      if (!m_.element_alive(t) || !is_bad_goodness(measure_.goodness(m_, t))) continue;
+      const Reason r = insert_vertex(t);
+      in_pass(Pass::insertion, r);
+      if (r == Reason::ok) merge_touched(A);
+    }
+  }
+  keep_alive_unique(m_, A);
+}
+
+// Algorithm 8: smooth every vertex of A; a kept move adds the vertex's star to A.
+template <int D>
+void Remesher<D>::smoothing_pass(std::vector<EId>& A) {
+  std::vector<VId> verts;
+  for (EId e : A)
+    if (m_.element_alive(e))
+      for (VId v : m_.element(e)) verts.push_back(v);
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  for (VId v : verts) {
+    if (!m_.vertex_alive(v)) continue;
+    const Reason r = m_.is_boundary_vertex(v) ? smooth_boundary_vertex(v) : smooth_vertex(v);
+    in_pass(Pass::smoothing, r);
+    if (r == Reason::ok) A.insert(A.end(), m_.incident(v).begin(), m_.incident(v).end());
+  }
+  keep_alive_unique(m_, A);
+}
+
+// Algorithm 9. Returns as soon as the worst element of A is no longer bad.
+template <int D>
+void Remesher<D>::improve_element(EId t) {
+  std::vector<EId> A = {t};
+  auto done = [&] { return A.empty() || !is_bad_goodness(worst_goodness(A)); };
+  // Runs one pass and adds its time to pass_seconds_ (thesis 5.2.1).
+  auto timed = [&](Pass p, auto&& pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    pass();
+    pass_seconds_[static_cast<int>(p)] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  for (int it = 0; it < cfg_.iterations; ++it) {
+    for (int round = 0; round < cfg_.max_topological_rounds; ++round) {
+      bool changed = false;
+      timed(Pass::topological, [&] { changed = topological_pass(A); });
+      if (done()) return;
+      if (!changed) break;
+    }
+    timed(Pass::contraction, [&] { contraction_pass(A); });
+    if (done()) return;
+    timed(Pass::insertion, [&] { insertion_pass(A); });
+    if (done()) return;
+    timed(Pass::smoothing, [&] { smoothing_pass(A); });
+    if (done()) return;
+  }
+}
+
+template <int D>
+typename Remesher<D>::BadList Remesher<D>::bad_elements() const {
+  BadList bad;
+  for (EId e = 0; e < m_.element_slots(); ++e) {
+    if (!m_.element_alive(e)) continue;
+    const double g = measure_.goodness(m_, e);
+    if (is_bad_goodness(g)) bad.emplace_back(g, e);
+  }
+  return bad;
+}
+
+template <int D>
+std::size_t Remesher<D>::remesh_step() {
+  return remesh_step(bad_elements());
+}
+
+// Algorithm 1: the bad elements, worst first; each one still bad when its turn comes
+// is improved.
+template <int D>
+std::size_t Remesher<D>::remesh_step(BadList bad) {
+  // Inside the step only the remesher changes the mesh, so its rejection memory is valid
+  // (the deformation before it has moved the world: forget the last step's).
+  memory_.new_step();
+  remembering_ = cfg_.remember_rejections;
+  struct Forget {
+    bool& flag;
+    ~Forget() { flag = false; }
+  } forget{remembering_};
+  std::sort(bad.begin(), bad.end());
+  std::vector<Simplex<D>> originals;
+  originals.reserve(bad.size());
+  for (const auto& [g, e] : bad) originals.push_back(m_.element(e));
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const EId e = bad[k].second;
+    // The slot may have been freed, or reused by another element, since the sort.
+    if (!m_.element_alive(e) || m_.element(e) != originals[k]) continue;
+    if (!is_bad_goodness(measure_.goodness(m_, e))) continue;
+    improve_element(e);
+  }
+  return bad.size();
+}
+
+template class Remesher<2>;
+template class Remesher<3>;
+
+}  // namespace revmesh

@@ -1,0 +1,66 @@
+// Deformations: maps phi(X, t) of material positions, t in [0, 1].
+//
+// All built-ins work about the mesh's long axis: the longest side of the bounding box
+// of the rest (material) mesh; u in [0, 1] is the position along it, from the near end.
+//   stretch s:  axial coordinate scaled by f = 1 + (s - 1) t from the near end (the far
+//               end reaches s times the rest extent at t = 1); lateral coordinates
+//               scaled about the centre line by 1 - (1 - f^-1/2) 4u(1 - u): the sides
+//               bow inward for s > 1 (like an elastic bar, ends held) and outward for
+//               s < 1 (`compress` is the same map, named for s < 1).
+//   twist a:    rotation about the long axis through the bar's centre by t a u degrees
+//               (0 at the near end, the full angle at the far end). 3D only.
+//   bend a:     the long axis is bent, length kept, into a circular arc of t a degrees
+//               in the plane of the long axis and the next-longest side.
+//   keyframes:FILE  piecewise-linear interpolation between world-position frames of the
+//               input's vertices (format in docs/deformations.md). Vertices that
+//               remeshing creates follow the frames of the input triangle/tet that
+//               contains them in material space.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "reference/mesh/mesh.hpp"
+
+namespace revmesh {
+
+template <int D>
+struct Box {
+  Point<D> lo, hi;
+  int long_axis = 0;
+};
+
+template <int D>
+Box<D> material_box(const Mesh<D>& m);
+
+template <int D>
+class Deformation {
+ public:
+  // kind: stretch | compress | twist | bend | keyframes:FILE. Throws std::invalid_argument
+  // with a one-line message on a bad kind, amount or keyframe file.
+  Deformation(const std::string& kind, double amount, const Mesh<D>& rest);
+  Point<D> operator()(const Point<D>& X, double t) const;
+  // World position at time t of vertex v with material position X: for keyframes, an
+  // input vertex still at its rest position follows its own frames exactly.
+  Point<D> of_vertex(VId v, const Point<D>& X, double t) const;
+  const std::string& kind() const { return kind_; }
+
+ private:
+  struct FrameTime {
+    std::size_t f0, f1;
+    double w;
+  };
+  FrameTime frame_time(double t) const;
+  Point<D> keyframe_position(const Point<D>& X, double t) const;
+  std::string kind_;
+  double amount_;
+  Box<D> box_;
+  // keyframes: frames_[f][v] world position of input vertex v in frame f, and the input
+  // mesh (material) to locate new vertices.
+  std::vector<std::vector<Point<D>>> frames_;
+  std::vector<Point<D>> rest_points_;
+  std::vector<Simplex<D>> rest_elements_;
+};
+
+}  // namespace revmesh

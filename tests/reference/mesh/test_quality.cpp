@@ -1,0 +1,106 @@
+// Quality measures on regular, degenerate and inverted elements with known values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+#include "reference/mesh/quality.hpp"
+
+using namespace revmesh;
+
+namespace {
+const double kEquilateral[3][2] = {{0, 0}, {1, 0}, {0.5, std::sqrt(3.0) / 2}};
+const double kRegularTet[4][3] = {{0, 0, 0},
+                                  {1, 0, 0},
+                                  {0.5, std::sqrt(3.0) / 2, 0},
+                                  {0.5, std::sqrt(3.0) / 6, std::sqrt(2.0 / 3.0)}};
+}  // namespace
+
+TEST(Quality, FreitagTriangle) {
+  EXPECT_NEAR(triangle_quality(kEquilateral[0], kEquilateral[1], kEquilateral[2]), 1.0, 1e-15);
+  const double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1}, d[2] = {2, 0};
+  EXPECT_NEAR(triangle_quality(a, b, c), std::sqrt(3.0) / 2, 1e-15);  // right isosceles
+  EXPECT_LT(triangle_quality(a, c, b), 0.0);                          // inverted
+  EXPECT_EQ(triangle_quality(a, b, d), 0.0);                          // collinear
+}
+
+TEST(Quality, WickeTetrahedron) {
+  const auto& t = kRegularTet;
+  EXPECT_NEAR(tet_quality(t[0], t[1], t[2], t[3]), 1.0, 1e-14);
+  EXPECT_NEAR(tet_quality(t[0], t[1], t[2], t[3], TetHarmonic::plain), 1.0, 1e-14);
+  EXPECT_LT(tet_quality(t[0], t[2], t[1], t[3]), 0.0);
+  const double flat[3] = {0.25, 0.25, 0};
+  EXPECT_NEAR(tet_quality(t[0], t[1], t[2], flat), 0.0, 1e-16);
+  // Canonical corner tet: edges 1,1,1,sqrt2,sqrt2,sqrt2. V = 1/6, l_rms^2 = 1.5,
+  // mean(1/l^2) = (3 + 1.5)/6 = 0.75, so q = 6 sqrt2 (1/6) 0.75^-0.5 / 2.25.
+  const double o[3] = {0, 0, 0}, x[3] = {1, 0, 0}, y[3] = {0, 1, 0}, z[3] = {0, 0, 1};
+  EXPECT_NEAR(tet_quality(o, x, y, z), std::sqrt(2.0) / std::sqrt(0.75) / 2.25, 1e-15);
+  // Plain harmonic mean of lengths: 6 / (3 + 3/sqrt2).
+  EXPECT_NEAR(tet_quality(o, x, y, z, TetHarmonic::plain),
+              std::sqrt(2.0) * (6.0 / (3 + 3 / std::sqrt(2.0))) / 2.25, 1e-15);
+}
+
+TEST(Quality, SymmetricDirichlet) {
+  const double* tri[3] = {kEquilateral[0], kEquilateral[1], kEquilateral[2]};
+  EXPECT_NEAR(dirichlet_energy_regular<2>(tri), 0.0, 1e-14);
+  const double* tet[4] = {kRegularTet[0], kRegularTet[1], kRegularTet[2], kRegularTet[3]};
+  EXPECT_NEAR(dirichlet_energy_regular<3>(tet), 0.0, 1e-13);
+  // Scale does not matter for the regular reference.
+  double big[4][3];
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 3; ++k) big[i][k] = 1000 * kRegularTet[i][k];
+  const double* btet[4] = {big[0], big[1], big[2], big[3]};
+  EXPECT_NEAR(dirichlet_energy_regular<3>(btet), 0.0, 1e-10);
+  // Rest reference: J = diag(2, 1) gives 4 + 1 + 1/4 + 1 - 4 = 2.25.
+  const double r0[2] = {0, 0}, r1[2] = {1, 0}, r2[2] = {0, 1};
+  const double w1[2] = {2, 0};
+  const double* rest[3] = {r0, r1, r2};
+  const double* world[3] = {r0, w1, r2};
+  EXPECT_NEAR(dirichlet_energy<2>(world, rest), 2.25, 1e-15);
+  const double* inverted[3] = {r0, r2, r1};
+  EXPECT_TRUE(std::isinf(dirichlet_energy<2>(inverted, rest)));
+}
+
+// The thesis's eq. 3.3 as written: unsquared Frobenius norms, minus 2D (6 in 3D).
+TEST(Quality, SymmetricDirichletThesisForm) {
+  const double* tet[4] = {kRegularTet[0], kRegularTet[1], kRegularTet[2], kRegularTet[3]};
+  // J = I: ||I|| + ||I^-1|| - 6 = 2 sqrt(3) - 6, below 0 (the squared form gives 0).
+  EXPECT_NEAR(dirichlet_energy_regular<3>(tet, DirichletForm::thesis), 2 * std::sqrt(3.0) - 6,
+              1e-13);
+  // J = diag(2, 1): ||J|| = sqrt(5), ||J^-1|| = sqrt(1.25); minus 4.
+  const double r0[2] = {0, 0}, r1[2] = {1, 0}, r2[2] = {0, 1};
+  const double w1[2] = {2, 0};
+  const double* rest[3] = {r0, r1, r2};
+  const double* world[3] = {r0, w1, r2};
+  EXPECT_NEAR(dirichlet_energy<2>(world, rest, DirichletForm::thesis),
+              std::sqrt(5.0) + std::sqrt(1.25) - 4, 1e-15);
+  const double* inverted[3] = {r0, r2, r1};
+  EXPECT_TRUE(std::isinf(dirichlet_energy<2>(inverted, rest, DirichletForm::thesis)));
+  // The measure names its form (summary.json, stats).
+  MeasureConfig c{Metric::dirichlet};
+  c.form = DirichletForm::thesis;
+  EXPECT_EQ(Measure<3>(c).name(), "dirichlet-thesis");
+}
+
+TEST(Quality, Angles) {
+  const double a[2] = {0, 0}, b[2] = {1, 0}, c[2] = {0, 1};
+  EXPECT_NEAR(min_angle_degrees(a, b, c), 45.0, 1e-12);
+  EXPECT_NEAR(min_angle_degrees(kEquilateral[0], kEquilateral[1], kEquilateral[2]), 60.0, 1e-12);
+  const auto& t = kRegularTet;
+  EXPECT_NEAR(min_dihedral_degrees(t[0], t[1], t[2], t[3]), std::acos(1.0 / 3) * 180 / M_PI, 1e-10);
+}
+
+TEST(Quality, MeasureSignIsExact) {
+  // A triangle so flat that the double formula may round, but exactly inverted.
+  auto m = fixtures::make<2>({{0.5, 0.5}, {12, 12}, {24, 24}}, {{0, 1, 2}});
+  Measure<2> q;
+  EXPECT_EQ(q.value(m, 0), 0.0) << "exactly collinear";
+  Measure<2> e(MeasureConfig{Metric::dirichlet});
+  EXPECT_TRUE(std::isinf(e.value(m, 0)));
+  auto good = fixtures::quad();
+  EXPECT_NEAR(q.value(good, 0), std::sqrt(3.0) / 2, 1e-15);
+  EXPECT_TRUE(q.is_bad(0.4, 0.5));
+  EXPECT_FALSE(q.is_bad(0.6, 0.5));
+  EXPECT_TRUE(e.is_bad(50, 45));
+  EXPECT_TRUE(e.is_bad(std::numeric_limits<double>::infinity(), 45));
+}
