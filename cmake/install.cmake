@@ -20,6 +20,9 @@ install(TARGETS revmesh_predicates revmesh_core revmesh_invariants revmesh_remes
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS revmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The plot scripts of `revmesh experiment`, found relative to the binary (bin/../share).
+list(TRANSFORM REVMESH_PLOT_SCRIPTS PREPEND "${_revmesh_root}/scripts/" OUTPUT_VARIABLE _plot_scripts)
+install(FILES ${_plot_scripts} DESTINATION ${CMAKE_INSTALL_DATADIR}/revmesh/scripts)
 foreach(_dir reference predicates invariants)
   install(DIRECTORY "${_revmesh_root}/${_dir}/" DESTINATION include/revmesh/${_dir}
     FILES_MATCHING PATTERN "*.hpp")

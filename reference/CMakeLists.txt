@@ -14,8 +14,15 @@ set_target_properties(revmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The revmesh command.
 add_executable(revmesh cli/cli.cpp cli/cmd_check.cpp cli/cmd_generate.cpp cli/experiment.cpp
   cli/cmd_replay.cpp cli/cmd_view.cpp)
-# Where `revmesh experiment` finds scripts/plot_experiment.py (REVMESH_SCRIPTS overrides).
-target_compile_definitions(revmesh PRIVATE REVMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `revmesh experiment` draws its figures with these scripts, found relative to the binary
+# in ../share/revmesh/scripts: copied there for the build tree's binary (build/reference/revmesh
+# -> build/share/revmesh/scripts), installed there by cmake/install.cmake.
+set(REVMESH_PLOT_SCRIPTS plot_stats.py plot_experiment.py plot_experiment3d.py)
+foreach(_script ${REVMESH_PLOT_SCRIPTS})
+  configure_file(${PROJECT_SOURCE_DIR}/scripts/${_script}
+    ${PROJECT_BINARY_DIR}/share/revmesh/scripts/${_script} COPYONLY)
+endforeach()
+set(REVMESH_PLOT_SCRIPTS ${REVMESH_PLOT_SCRIPTS} PARENT_SCOPE)  # for cmake/install.cmake
 target_link_libraries(revmesh PRIVATE revmesh_core revmesh_invariants CLI11::CLI11
   nlohmann_json::nlohmann_json)
 

@@ -19,9 +19,12 @@
 //                        with --undo; the start is written as DIR/input.vtu
 //   3d-pass-timings      5.2.1: the time of each pass, in the half turn at d_max 45 and
 //                        the stretch to 1.7x at d_max 40
-// Each run writes what `revmesh run` writes; then scripts/plot_experiment.py (2D) or
-// scripts/plot_experiment3d.py (3D), if /usr/bin/python3 with matplotlib is there, draws
-// the PNG figures. With --plan the runs are printed as `revmesh run` commands instead, one
+// Each run writes what `revmesh run` writes; then plot_experiment.py (2D) or
+// plot_experiment3d.py (3D), from scripts/ in the source tree, if /usr/bin/python3 with
+// matplotlib is there, draws the PNG figures. The binary finds them relative to itself, in
+// ../share/revmesh/scripts (where `cmake --install` puts them, and where the build copies
+// them next to the build tree's binary), so an installed revmesh needs no source tree;
+// REVMESH_SCRIPTS overrides. With --plan the runs are printed as `revmesh run` commands instead, one
 // a line, to run anywhere (GNU parallel, a Slurm job array: scripts/slurm-plan.sh);
 // --collect then draws the figures from their outputs.
 #include <cstdlib>
@@ -32,10 +35,6 @@
 #include "reference/generate/generate.hpp"
 #include "reference/io/io.hpp"
 #include "reference/run/run.hpp"
-
-#ifndef REVMESH_SOURCE_DIR
-#define REVMESH_SOURCE_DIR "."
-#endif
 
 namespace revmesh {
 
@@ -74,9 +73,13 @@ RunOptions thesis_3d(const std::string& deform, double amount, int steps, double
   return o;
 }
 
+// BIN/../share/revmesh/scripts for the binary BIN/revmesh (Linux: /proc/self/exe).
 std::string scripts_dir() {
   if (const char* env = std::getenv("REVMESH_SCRIPTS")) return env;
-  return std::string(REVMESH_SOURCE_DIR) + "/scripts";
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "share/revmesh/scripts";
+  return (exe.parent_path().parent_path() / "share" / "revmesh" / "scripts").string();
 }
 
 int plot(const std::string& dir, const std::string& name) {

@@ -48,4 +48,16 @@ assert revmesh.check(p, c)['valid']
 print('install_consumer: python ok')")
 # The installed command works too.
 "$tmp/prefix/bin/revmesh" replay --mesh "$tmp/work/square.mesh" --trace "$tmp/work/flips.jsonl" --reverse
+# The installed command stands alone: `experiment` draws its figures with the plot scripts
+# installed next to it (bin/../share/revmesh/scripts), not with the source tree's. A copy
+# of the prefix whose plot script is a stub shows which script ran.
+(cd "$tmp/work" && env -u REVMESH_SCRIPTS "$tmp/prefix/bin/revmesh" experiment 3d-reverse --out rev \
+  >rev.txt 2>rev.err) || { cat "$tmp/work/rev.err" >&2; exit 1; }
+[ -s "$tmp/work/rev/reverse.png" ] || { echo "install_consumer: experiment drew no figure" >&2; cat "$tmp/work/rev.err" >&2; exit 1; }
+cp -a "$tmp/prefix" "$tmp/moved"
+printf 'import sys\nopen(sys.argv[1] + "/stub-ran", "w").write("yes")\n' \
+  >"$tmp/moved/share/revmesh/scripts/plot_experiment3d.py"
+(cd "$tmp/work" && env -u REVMESH_SCRIPTS "$tmp/moved/bin/revmesh" experiment 3d-reverse --out rev2 \
+  >rev2.txt 2>rev2.err) || { cat "$tmp/work/rev2.err" >&2; exit 1; }
+[ -f "$tmp/work/rev2/stub-ran" ] || { echo "install_consumer: a moved prefix's revmesh did not use its own plot scripts" >&2; exit 1; }
 echo "install_consumer: ok"
