@@ -108,3 +108,11 @@ endif()
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/tests/reference/layers.sh ${PROJECT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/layers)
 set_tests_properties(layers PROPERTIES LABELS unit TIMEOUT 60)
+# The manual (docs/manual/): every chapter's example prints what the chapter says, and every
+# operation figure's trace line still does what its caption says (scripts/draw_operations.py).
+add_test(NAME manual_examples COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_manual.py
+  $<TARGET_FILE:revmesh>)
+set_tests_properties(manual_examples PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME manual_figures COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/draw_operations.py
+  $<TARGET_FILE:revmesh> ${PROJECT_SOURCE_DIR}/docs/figures --check)
+set_tests_properties(manual_figures PROPERTIES LABELS unit TIMEOUT 300)
