@@ -314,14 +314,14 @@ void write_mesh(const std::string& path, const RawMesh& mesh, const WriteOptions
   if (ext != "vtu" && ext != "msh" && ext != "mesh")
     detail::fail_file(path, "unknown extension for writing (expected .vtu, .msh or .mesh)");
   detail::check_for_write(path, mesh);
-  std::string content;
-  if (ext == "vtu")
-    content = detail::write_vtu(mesh, opt.vtu);
-  else if (ext == "msh")
-    content = detail::write_msh(mesh, opt.msh);
-  else
-    content = detail::write_medit(mesh);
-  write_file_atomic(path, content);
+  if (ext == "vtu") {  // streamed: the file never exists whole in memory
+    detail::AtomicFile f(path);
+    detail::write_vtu(mesh, opt.vtu, f);
+    f.commit();
+    return;
+  }
+  write_file_atomic(path,
+                    ext == "msh" ? detail::write_msh(mesh, opt.msh) : detail::write_medit(mesh));
 }
 
 std::string cell_name(const RawMesh& raw, std::size_t c) {
@@ -336,28 +336,66 @@ std::string format_double(double x) {
 }
 
 void write_file_atomic(const std::string& path, const std::string& content) {
-  std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  auto fail = [&](const char* what, int err, bool remove) {
-    if (remove) ::unlink(tmp.c_str());
-    throw IoError(path + ": cannot write (" + what + "): " + std::strerror(err));
-  };
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) fail("create", errno, false);
-  const char* p = content.data();
-  std::size_t left = content.size();
+  detail::AtomicFile f(path);
+  f.buf = content;
+  f.commit();
+}
+
+namespace detail {
+
+AtomicFile::AtomicFile(const std::string& path)
+    : path_(path), tmp_(path + ".tmp." + std::to_string(static_cast<long>(::getpid()))) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) fail("create", errno);
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFile::fail(const char* what, int err) {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+    fd_ = -1;
+  }
+  throw IoError(path_ + ": cannot write (" + what + "): " + std::strerror(err));
+}
+
+void AtomicFile::drain() {
+  const char* p = buf.data();
+  std::size_t left = buf.size();
   while (left > 0) {
-    ssize_t n = ::write(fd, p, left);
+    ssize_t n = ::write(fd_, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      int e = errno;
-      ::close(fd);
-      fail("write", e, true);
+      fail("write", errno);
     }
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::close(fd) != 0) fail("close", errno, true);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename", errno, true);
+  buf.clear();
 }
+
+void AtomicFile::commit() {
+  drain();
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmp_.c_str());
+    throw IoError(path_ + ": cannot write (close): " + std::strerror(e));
+  }
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp_.c_str());
+    throw IoError(path_ + ": cannot write (rename): " + std::strerror(e));
+  }
+}
+
+}  // namespace detail
 
 }  // namespace revmesh::io

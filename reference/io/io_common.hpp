@@ -110,6 +110,37 @@ inline void append_int(std::string& s, std::int64_t x) {
   s.append(b, static_cast<std::size_t>(r.ptr - b));
 }
 
+// Where a writer puts its text: it appends to `buf` and calls maybe_drain() now and then.
+// A sink in memory keeps everything (drain() does nothing); a file sink (AtomicFile)
+// writes out what is there, so a large file never exists whole in memory.
+struct TextSink {
+  static constexpr std::size_t kChunk = std::size_t{1} << 20;
+  std::string buf;
+  virtual ~TextSink() = default;
+  virtual void drain() {}
+  void maybe_drain() {
+    if (buf.size() >= kChunk) drain();
+  }
+};
+
+// A file written through a temporary file in the same directory, renamed into place by
+// commit(); destroyed without commit() (an exception while writing), it removes the
+// temporary file, so no half-written file is ever left under `path`.
+class AtomicFile : public TextSink {
+ public:
+  explicit AtomicFile(const std::string& path);
+  ~AtomicFile() override;
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void drain() override;
+  void commit();
+
+ private:
+  [[noreturn]] void fail(const char* what, int err);
+  std::string path_, tmp_;
+  int fd_ = -1;
+};
+
 // Format back ends: parse a whole-file buffer / produce the whole file content.
 // read_vtu parses buf in place (pugixml writes string terminators into it).
 RawMesh read_vtu(const std::string& file, std::string& buf);
@@ -118,6 +149,7 @@ RawMesh read_medit(const std::string& file, const std::string& buf);
 RawMesh read_tetgen(const std::string& node_file, const std::string& ele_file);
 RawMesh read_vtk(const std::string& file, const std::string& buf);
 std::string write_vtu(const RawMesh& m, VtuEncoding enc);
+void write_vtu(const RawMesh& m, VtuEncoding enc, TextSink& out);  // streamed
 std::string write_msh(const RawMesh& m, MshVersion v);
 std::string write_medit(const RawMesh& m);
 

@@ -771,16 +771,9 @@ void put_u64(std::string& s, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) s += static_cast<char>((v >> (8 * i)) & 0xff);
 }
 
-// The content of a binary DataArray (little-endian bytes already laid out in raw).
-void append_binary(std::string& s, const std::string& raw, bool zlib) {
-  if (!zlib) {
-    std::string b;
-    b.reserve(8 + raw.size());
-    put_u64(b, raw.size());
-    b += raw;
-    append_base64(s, reinterpret_cast<const unsigned char*>(b.data()), b.size());
-    return;
-  }
+// The content of a zlib-compressed binary DataArray (little-endian bytes already laid out
+// in raw): the block header, then the compressed blocks, each base64-encoded as one text.
+void append_zlib(std::string& s, const std::string& raw) {
   const std::size_t bs = 32768;
   const std::size_t nb = (raw.size() + bs - 1) / bs;
   std::string header, body;
@@ -808,10 +801,40 @@ void raw_append(std::string& raw, T v) {
   raw.append(b, sizeof(T));
 }
 
+// Base64 of a byte stream given piece by piece: the bytes gather in a buffer whose size is
+// a multiple of 3, so each full buffer encodes to whole base64 groups; finish() encodes the
+// rest with its padding. The text is the same as the base64 of all the bytes at once.
+class Base64Stream {
+ public:
+  explicit Base64Stream(TextSink& out) : out_(out) {}
+  void put(const unsigned char* p, std::size_t n) {
+    while (n > 0) {
+      const std::size_t take = std::min(n, sizeof pending_ - size_);
+      std::memcpy(pending_ + size_, p, take);
+      size_ += take;
+      p += take;
+      n -= take;
+      if (size_ == sizeof pending_) emit();
+    }
+  }
+  void finish() { emit(); }
+
+ private:
+  void emit() {
+    append_base64(out_.buf, pending_, size_);
+    size_ = 0;
+    out_.maybe_drain();
+  }
+  TextSink& out_;
+  unsigned char pending_[3 * 4096];  // a multiple of 3
+  std::size_t size_ = 0;
+};
+
 // One DataArray element. values() yields the ith value as double, int64 or uint8.
 template <class T, class F>
-void data_array(std::string& s, const char* type, const char* name, int comps, std::size_t n,
+void data_array(TextSink& out, const char* type, const char* name, int comps, std::size_t n,
                 VtuEncoding enc, F value) {
+  std::string& s = out.buf;
   s += "        <DataArray type=\"";
   s += type;
   s += "\" Name=\"";
@@ -832,17 +855,36 @@ void data_array(std::string& s, const char* type, const char* name, int comps, s
         append_double(s, v);
       else
         append_int(s, static_cast<std::int64_t>(v));
-      if (i % per_line == per_line - 1 || i + 1 == n) s += '\n';
+      if (i % per_line == per_line - 1 || i + 1 == n) {
+        s += '\n';
+        out.maybe_drain();
+      }
     }
+  } else if (enc == VtuEncoding::base64) {
+    // The UInt64 byte count, then the values, as one base64 text, streamed.
+    s += "          ";
+    Base64Stream b64(out);
+    unsigned char bytes[8];
+    const std::uint64_t size = n * sizeof(T);
+    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<unsigned char>((size >> (8 * i)) & 0xff);
+    b64.put(bytes, 8);
+    for (std::size_t i = 0; i < n; ++i) {
+      const T v = value(i);
+      std::memcpy(bytes, &v, sizeof(T));  // little-endian hosts only (checked by write_vtu)
+      b64.put(bytes, sizeof(T));
+    }
+    b64.finish();
+    out.buf += '\n';
   } else {
     std::string raw;
     raw.reserve(n * sizeof(T));
     for (std::size_t i = 0; i < n; ++i) raw_append<T>(raw, value(i));
     s += "          ";
-    append_binary(s, raw, enc == VtuEncoding::base64_zlib);
+    append_zlib(s, raw);
     s += '\n';
   }
-  s += "        </DataArray>\n";
+  out.buf += "        </DataArray>\n";
+  out.maybe_drain();
 }
 
 }  // namespace
@@ -851,7 +893,7 @@ RawMesh read_vtu(const std::string& file, std::string& buf) {
   return VtuReader(file, buf).read();
 }
 
-std::string write_vtu(const RawMesh& m, VtuEncoding enc) {
+void write_vtu(const RawMesh& m, VtuEncoding enc, TextSink& out) {
   static_assert(sizeof(double) == 8);
   {
     const std::uint32_t one = 1;
@@ -861,8 +903,7 @@ std::string write_vtu(const RawMesh& m, VtuEncoding enc) {
   }
   const std::size_t nv = m.num_vertices(), nc = m.num_cells();
   const int d = m.dim, k = m.dim + 1;
-  std::string s;
-  s.reserve(1024 + nv * (enc == VtuEncoding::ascii ? 70 : 40) + nc * 50);
+  std::string& s = out.buf;
   s += "<?xml version=\"1.0\"?>\n";
   s += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
        "header_type=\"UInt64\"";
@@ -882,17 +923,17 @@ std::string write_vtu(const RawMesh& m, VtuEncoding enc) {
     for (const RawMesh::Field& f : fs) {
       const std::size_t n = f.values.size();
       if (f.integer)
-        data_array<std::int64_t>(s, "Int64", f.name.c_str(), f.components, n, enc,
+        data_array<std::int64_t>(out, "Int64", f.name.c_str(), f.components, n, enc,
                                  [&](std::size_t i) { return std::int64_t(f.values[i]); });
       else
-        data_array<double>(s, "Float64", f.name.c_str(), f.components, n, enc,
+        data_array<double>(out, "Float64", f.name.c_str(), f.components, n, enc,
                            [&](std::size_t i) { return f.values[i]; });
     }
   };
   if (!m.material.empty() || !m.point_fields.empty()) {
     s += "      <PointData>\n";
     if (!m.material.empty())
-      data_array<double>(s, "Float64", "material", 3, 3 * nv, enc, coord(m.material));
+      data_array<double>(out, "Float64", "material", 3, 3 * nv, enc, coord(m.material));
     fields(m.point_fields);
     s += "      </PointData>\n";
   }
@@ -902,16 +943,21 @@ std::string write_vtu(const RawMesh& m, VtuEncoding enc) {
     s += "      </CellData>\n";
   }
   s += "      <Points>\n";
-  data_array<double>(s, "Float64", "Points", 3, 3 * nv, enc, coord(m.world));
+  data_array<double>(out, "Float64", "Points", 3, 3 * nv, enc, coord(m.world));
   s += "      </Points>\n      <Cells>\n";
-  data_array<std::int64_t>(s, "Int64", "connectivity", 1, m.cells.size(), enc,
+  data_array<std::int64_t>(out, "Int64", "connectivity", 1, m.cells.size(), enc,
                            [&](std::size_t i) { return std::int64_t{m.cells[i]}; });
-  data_array<std::int64_t>(s, "Int64", "offsets", 1, nc, enc,
+  data_array<std::int64_t>(out, "Int64", "offsets", 1, nc, enc,
                            [&](std::size_t i) { return static_cast<std::int64_t>((i + 1) * k); });
   const std::uint8_t type = d == 3 ? 10 : 5;
-  data_array<std::uint8_t>(s, "UInt8", "types", 1, nc, enc, [&](std::size_t) { return type; });
+  data_array<std::uint8_t>(out, "UInt8", "types", 1, nc, enc, [&](std::size_t) { return type; });
   s += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  return s;
+}
+
+std::string write_vtu(const RawMesh& m, VtuEncoding enc) {
+  TextSink memory;
+  write_vtu(m, enc, memory);
+  return std::move(memory.buf);
 }
 
 }  // namespace revmesh::io::detail

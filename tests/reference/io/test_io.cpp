@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "reference/generate/generate.hpp"
 #include "reference/io/io.hpp"
+#include "reference/io/io_common.hpp"  // TextSink::kChunk
 
 #ifndef REVMESH_SOURCE_DIR
 #define REVMESH_SOURCE_DIR "."
@@ -844,6 +846,50 @@ TEST(Write, AtomicAndValidated) {
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find(dir.file("bad.vtu")), std::string::npos);
   }
+}
+
+// .vtu files are streamed to disk in chunks (TextSink::kChunk, base64 in pieces) instead of
+// built whole in memory: in every encoding, a mesh whose data arrays cross several chunk
+// boundaries and whose byte counts are not multiples of 3 must read back bit for bit; and
+// a write that fails after streaming (the target is a directory) leaves nothing behind.
+TEST(Write, StreamedVtuReadsBackBitForBit) {
+  TmpDir dir;
+  revmesh::BoxOptions o;
+  o.h = 0.05;  // 144,000 tets: 4.6 MB of connectivity alone
+  RawMesh m = revmesh::generate_box(o);
+  m.cells.resize(m.cells.size() - 4);  // one tet fewer: 8 (4n - 4) bytes, n = 144,000
+  m.material = m.world;
+  for (std::size_t i = 0; i < m.material.size(); ++i) m.material[i] += 1e-3 * std::sin(double(i));
+  m.point_fields.push_back({"flag", 1, std::vector<double>(m.num_vertices(), 7.0), true});
+  ASSERT_GT(m.cells.size() * 8, 4 * detail::TextSink::kChunk);
+  for (VtuEncoding enc : {VtuEncoding::ascii, VtuEncoding::base64, VtuEncoding::base64_zlib}) {
+    WriteOptions w;
+    w.vtu = enc;
+    const std::string path = dir.file("big" + std::to_string(static_cast<int>(enc)) + ".vtu");
+    write_mesh(path, m, w);
+    const RawMesh r = read_mesh(path);
+    ASSERT_EQ(r.cells, m.cells) << static_cast<int>(enc);
+    ASSERT_EQ(r.world.size(), m.world.size());
+    ASSERT_EQ(r.material.size(), m.material.size());
+    EXPECT_EQ(std::memcmp(r.world.data(), m.world.data(), 8 * m.world.size()), 0);
+    EXPECT_EQ(std::memcmp(r.material.data(), m.material.data(), 8 * m.material.size()), 0);
+    if (enc != VtuEncoding::base64) continue;
+    // Each binary DataArray is one base64 text (byte count and values), padded only at its
+    // end, as if encoded at once: no padding where one streamed piece met the next.
+    std::istringstream in(slurp(path));
+    int texts = 0;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("          ", 0) != 0) continue;
+      const std::size_t pad = line.find('=');
+      if (pad != std::string::npos) EXPECT_GE(pad + 2, line.size()) << "padding inside a text";
+      ++texts;
+    }
+    EXPECT_EQ(texts, 6);  // material, flag, points, connectivity, offsets, types
+  }
+  const std::size_t before = dir.entries();
+  fs::create_directory(dir.file("isdir.vtu"));
+  EXPECT_THROW(write_mesh(dir.file("isdir.vtu"), m), IoError);
+  EXPECT_EQ(dir.entries(), before + 1);  // the directory, no temporary file
 }
 
 TEST(Write, TwoDimensionalVtuHasZeroZ) {
