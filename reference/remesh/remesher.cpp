@@ -151,7 +151,7 @@ Reason RejectionMemory::recall(const Key& k) const {
   for (std::size_t i = hash(k) & mask;; i = (i + 1) & mask) {
     const Entry& e = table_[i];
     if (e.time == 0) return Reason::ok;
-    if (!(e.key == k)) continue;
+    if (!e.holds(k)) continue;
     if (e.time < forget_before_) return Reason::ok;
     for (VId v : e.watch)
       if (v != kNone && static_cast<std::size_t>(v) < changed_.size() && changed_[v] >= e.time)
@@ -161,10 +161,12 @@ Reason RejectionMemory::recall(const Key& k) const {
 }
 
 void RejectionMemory::insert(const Entry& entry) {
+  static_assert(sizeof(Entry) == 40);
+  const Key key{entry.op, entry.v};
   const std::size_t mask = table_.size() - 1;
-  for (std::size_t i = hash(entry.key) & mask;; i = (i + 1) & mask) {
+  for (std::size_t i = hash(key) & mask;; i = (i + 1) & mask) {
     Entry& e = table_[i];
-    if (e.time != 0 && !(e.key == entry.key)) continue;
+    if (e.time != 0 && !e.holds(key)) continue;
     if (e.time == 0) ++used_;
     e = entry;
     return;
@@ -172,21 +174,29 @@ void RejectionMemory::insert(const Entry& entry) {
 }
 
 void RejectionMemory::remember(const Key& k, Reason r, const Watch& watch) {
-  if (2 * (used_ + 1) > table_.size()) {
-    // Grow (or just drop what a new step made stale), keeping the current entries with
-    // their times.
+  if (4 * (used_ + 1) > 3 * table_.size()) {
+    // Three quarters full: grow (or just drop what a new step made stale), keeping the
+    // current entries with their times, to a table at most half full. (Linear probing
+    // stays short at that load, and the table, the largest allocation of a run on a big
+    // mesh, is half what a quarter-full table would be.)
     std::vector<Entry> old;
     old.swap(table_);
     std::size_t live = 0;
     for (const Entry& e : old) live += e.time >= forget_before_;
     std::size_t size = 64;
-    while (size < 4 * (live + 1)) size *= 2;
+    while (size < 2 * (live + 1)) size *= 2;
     table_.assign(size, Entry{});
     used_ = 0;
     for (const Entry& e : old)
       if (e.time >= forget_before_) insert(e);
   }
-  insert({k, clock_, r, watch});
+  Entry e;
+  e.time = clock_;
+  e.watch = watch;
+  e.v = k.v;
+  e.op = k.op;
+  e.reason = r;
+  insert(e);
 }
 
 void RejectionMemory::touch(VId v) {

@@ -165,11 +165,15 @@ class RejectionMemory {
   void tick() { ++clock_; }
 
  private:
+  // 40 bytes (the key flattened, so that op and reason share one word's padding): the
+  // table is the largest allocation of a run on a large mesh.
   struct Entry {
-    Key key;
     std::uint64_t time = 0;  // 0: empty slot
-    Reason reason = Reason::ok;
     Watch watch{};
+    std::array<VId, 3> v{};
+    Op op{};
+    Reason reason = Reason::ok;
+    bool holds(const Key& k) const { return op == k.op && v == k.v; }
   };
   static std::size_t hash(const Key& k);
   void insert(const Entry& e);

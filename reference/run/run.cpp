@@ -108,6 +108,7 @@ class Driver {
     remesher_.set_driven_world([this](VId v, const Point<D>& material) {
       return phi_.of_vertex(v, material, deformation_time(time_));
     });
+    if (!o_.undo) input_ = io::RawMesh{};  // only --undo compares with the input
   }
 
   RunOutcome run();
@@ -182,7 +183,7 @@ class Driver {
 
   RunOptions o_;
   // The input as read: all that --undo needs to compare with (the mesh built from it is a
-  // pure function of it), at a fraction of a mesh's memory.
+  // pure function of it), at a fraction of a mesh's memory. Released at once without --undo.
   io::RawMesh input_;
   Mesh<D> m_;
   Measure<D> measure_;
