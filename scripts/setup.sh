@@ -10,6 +10,7 @@ packages=(
   pybind11-dev python3-dev python3-pytest python3-hypothesis
 )
 packages+=(chromium)  # the trace viewer's browser tests (tests/viewer)
+packages+=(doxygen)   # the API docs and their test api_docs (docs/Doxyfile, docs/api.md)
 # A single-node Slurm for the test of scripts/slurm-plan.sh (label slurm), on request only.
 [ "${1:-}" = "--slurm" ] && packages+=(slurm-wlm munge)
 missing=()
