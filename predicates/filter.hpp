@@ -1,46 +1,53 @@
-// The floating-point filter of the predicates, inline, for hot loops.
-//
-// filtered::orient3d(a, b, c, d) returns exactly what orient3d(a, b, c, d) of
-// predicates.hpp returns (that function is this one behind a call); including this
-// header lets the compiler inline the filter into a loop over a mesh. Only when the
-// filter cannot certify the sign does it call the out-of-line exact evaluation
-// (exact::orient3d, CGAL::Mpzf in predicates.cpp). No CGAL header is included here.
-//
-// Each filter evaluates its determinant in doubles with exactly the expression shape of
-// Shewchuk's analysis (same differences, products and order of sums; relabelled so the
-// sign is revmesh's), computes the permanent (the same expression with every product
-// replaced by its absolute value and every difference of products by a sum), and
-// certifies the sign when |det| > bound. Why the bounds are valid: docs/predicates.md.
-//   * The build uses -ffp-contract=off and no fast-math: every + - * is one IEEE
-//     round-to-nearest operation, as the analysis requires. (Do not include this header
-//     in a translation unit compiled otherwise.)
-//   * Overflow makes the permanent inf or NaN; no |det| exceeds that, so it goes exact.
-//   * Underflow adds at most 2^-1075 absolute error per product; the kUnderflow term
-//     bounds its amplified effect. Its price: determinants below about 2^-1000 always
-//     take the exact path.
+/// \file
+/// The floating-point filter of the predicates, inline, for hot loops.
+///
+/// filtered::orient3d(a, b, c, d) returns exactly what orient3d(a, b, c, d) of
+/// predicates.hpp returns (that function is this one behind a call); including this
+/// header lets the compiler inline the filter into a loop over a mesh. Only when the
+/// filter cannot certify the sign does it call the out-of-line exact evaluation
+/// (exact::orient3d, CGAL::Mpzf in predicates.cpp). No CGAL header is included here.
+///
+/// Each filter evaluates its determinant in doubles with exactly the expression shape of
+/// Shewchuk's analysis (same differences, products and order of sums; relabelled so the
+/// sign is revmesh's), computes the permanent (the same expression with every product
+/// replaced by its absolute value and every difference of products by a sum), and
+/// certifies the sign when |det| > bound. Why the bounds are valid: docs/predicates.md.
+///   * The build uses -ffp-contract=off and no fast-math: every + - * is one IEEE
+///     round-to-nearest operation, as the analysis requires. (Do not include this header
+///     in a translation unit compiled otherwise.)
+///   * Overflow makes the permanent inf or NaN; no |det| exceeds that, so it goes exact.
+///   * Underflow adds at most 2^-1075 absolute error per product; the kUnderflow term
+///     bounds its amplified effect. Its price: determinants below about 2^-1000 always
+///     take the exact path.
 #pragma once
 
 #include <cmath>
 
 namespace revmesh::pred {
 
-// Exact evaluation without a filter (CGAL::Mpzf), defined in predicates.cpp. Same sign
-// conventions as predicates.hpp. Throw std::domain_error on a non-finite coordinate.
-// Cold and never inlined, so that the filter's fast path stays small.
+/// Exact evaluation without a filter (CGAL::Mpzf), defined in predicates.cpp. Same sign
+/// conventions as predicates.hpp. Throw std::domain_error on a non-finite coordinate.
+/// Cold and never inlined, so that the filter's fast path stays small.
 namespace exact {
+/// pred::orient2d evaluated exactly, always (no filter).
 [[gnu::cold, gnu::noinline]] int orient2d(const double* a, const double* b, const double* c);
+/// pred::orient3d evaluated exactly, always (no filter).
 [[gnu::cold, gnu::noinline]] int orient3d(const double* a, const double* b, const double* c,
                                           const double* d);
+/// pred::incircle evaluated exactly, always (no filter).
 [[gnu::cold, gnu::noinline]] int incircle(const double* a, const double* b, const double* c,
                                           const double* d);
+/// pred::insphere evaluated exactly, always (no filter).
 [[gnu::cold, gnu::noinline]] int insphere(const double* a, const double* b, const double* c,
                                           const double* d, const double* e);
 }  // namespace exact
 
+/// The inline filtered predicates: each returns exactly what its namespace-pred namesake
+/// returns (the same exact sign, the same std::domain_error on a non-finite coordinate).
 namespace filtered {
 
-// Unit roundoff for binary64 round-to-nearest: |fl(x op y) - x op y| <= kEps |x op y|
-// when the result is normal. Shewchuk calls this epsilon.
+/// Unit roundoff for binary64 round-to-nearest: |fl(x op y) - x op y| <= kEps |x op y|
+/// when the result is normal. Shewchuk calls this epsilon.
 constexpr double kEps = 0x1p-53;
 
 // Stage-A relative bounds of Shewchuk (1997), "Adaptive Precision Floating-Point
@@ -50,31 +57,39 @@ constexpr double kEps = 0x1p-53;
 // We enlarge the second-order slack (16 -> 32, 56 -> 128, 96 -> 192, 224 -> 448) so that
 // the bound still holds after the one extra rounding of adding the underflow term:
 // A (1 + 4 eps) is below each constant below. All four are exact doubles.
+/// Relative error bound of orient2d's filter (Shewchuk's stage A, slack enlarged).
 constexpr double kOrient2dBound = (3.0 + 32.0 * kEps) * kEps;
+/// Relative error bound of orient3d's filter (Shewchuk's stage A, slack enlarged).
 constexpr double kOrient3dBound = (7.0 + 128.0 * kEps) * kEps;
+/// Relative error bound of incircle's filter (Shewchuk's stage A, slack enlarged).
 constexpr double kIncircleBound = (10.0 + 192.0 * kEps) * kEps;
+/// Relative error bound of insphere's filter (Shewchuk's stage A, slack enlarged).
 constexpr double kInsphereBound = (16.0 + 448.0 * kEps) * kEps;
 
-// A product whose exact value is below 2^-1022 is rounded with absolute error up to
-// 2^-1075 instead of relatively. kUnderflow times the amplification factor of each
-// predicate dominates all such errors with a wide margin (2^75 times 2^-1075). It is a
-// normal double on purpose: arithmetic on subnormals costs ~100 cycles on x86, and the
-// term is computed on every call.
+/// The absolute term added to every bound for underflow. A product whose exact value is
+/// below 2^-1022 is rounded with absolute error up to 2^-1075 instead of relatively.
+/// kUnderflow times the amplification factor of each predicate dominates all such errors
+/// with a wide margin (2^75 times 2^-1075). It is a normal double on purpose: arithmetic on
+/// subnormals costs ~100 cycles on x86, and the term is computed on every call.
 constexpr double kUnderflow = 0x1p-1000;
 
-// The filter certifies the sign of det when |det| > bound. A NaN or infinite bound (from
-// overflow) certifies nothing, since every comparison with NaN is false.
+/// True iff the filter certifies the sign of det: |det| > bound. A NaN or infinite bound
+/// (from overflow) certifies nothing, since every comparison with NaN is false.
 inline bool certified(double det, double bound) {
   return det > bound || -det > bound;
 }
+/// -1, 0 or +1 as x is negative, zero or positive (0 for NaN).
 inline int sign_of(double x) {
   return (x > 0) - (x < 0);
 }
 
-// The 4x4 insphere determinant of the rows (p'x, p'y, p'z, |p'|^2), p' = p - e, for
-// p = a, b, c, d, expanded along the lift column into 3x3 xyz-minors (abc, bcd, cda,
-// dab), each expanded along z into 2x2 xy-minors. T = double (filter) or an exact type.
+/// The 4x4 insphere determinant of the rows (p'x, p'y, p'z, |p'|^2), p' = p - e, for
+/// p = a, b, c, d, expanded along the lift column into 3x3 xyz-minors (abc, bcd, cda,
+/// dab), each expanded along z into 2x2 xy-minors. T = double (filter) or an exact type:
+/// the filter and the exact path evaluate the same expression.
 struct InsphereTerms {
+  /// The determinant for the translated points a, b, c, d (each already p - e), in T's
+  /// arithmetic. Its sign is the opposite of insphere's.
   // 2x2 xy-minors of the pairs, e.g. ab = a'x b'y - b'x a'y.
   template <class T>
   static T det(const T* a, const T* b, const T* c, const T* d) {
@@ -93,6 +108,8 @@ struct InsphereTerms {
   }
 };
 
+/// pred::orient2d with its filter inline: the exact sign, the exact path only when the
+/// filter cannot certify it.
 inline int orient2d(const double* a, const double* b, const double* c) {
   const double acx = a[0] - c[0], acy = a[1] - c[1];
   const double bcx = b[0] - c[0], bcy = b[1] - c[1];
@@ -104,6 +121,7 @@ inline int orient2d(const double* a, const double* b, const double* c) {
   return exact::orient2d(a, b, c);
 }
 
+/// pred::orient3d with its filter inline (exact sign).
 inline int orient3d(const double* a, const double* b, const double* c, const double* d) {
   const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
   const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
@@ -123,6 +141,7 @@ inline int orient3d(const double* a, const double* b, const double* c, const dou
   return exact::orient3d(a, b, c, d);
 }
 
+/// pred::incircle with its filter inline (exact sign).
 inline int incircle(const double* a, const double* b, const double* c, const double* d) {
   const double adx = a[0] - d[0], ady = a[1] - d[1];
   const double bdx = b[0] - d[0], bdy = b[1] - d[1];
@@ -146,6 +165,7 @@ inline int incircle(const double* a, const double* b, const double* c, const dou
   return exact::incircle(a, b, c, d);
 }
 
+/// pred::insphere with its filter inline (exact sign).
 inline int insphere(const double* a, const double* b, const double* c, const double* d,
                     const double* e) {
   const double ae[3] = {a[0] - e[0], a[1] - e[1], a[2] - e[2]};
