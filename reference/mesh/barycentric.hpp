@@ -1,17 +1,20 @@
-// Barycentric coordinates of a point in a simplex, with an exact containment test.
-//
-// Used wherever a position is carried from one space to the other through the
-// piecewise-affine map of the mesh between its material and world spaces: new and smoothed
-// vertices, and vertices following keyframes.
+/// \file
+/// Barycentric coordinates of a point in a simplex, with an exact containment test.
+///
+/// Used wherever a position is carried from one space to the other through the
+/// piecewise-affine map of the mesh between its material and world spaces: new and smoothed
+/// vertices, and vertices following keyframes.
 #pragma once
 
 #include "predicates/predicates.hpp"
 
 namespace revmesh {
 
-// True iff the simplex with corners c (D+1 points) is positive and p lies in it
-// (closed; decided exactly). Then lambda holds p's barycentric coordinates, as ratios of
-// signed measures in doubles: rounded, and the rounded result is what callers store.
+/// True iff the simplex with corners c (D+1 points) is positive and p lies in it
+/// (closed; decided exactly). Then lambda (D+1 doubles) holds p's barycentric coordinates,
+/// as ratios of signed measures in doubles: rounded, and the rounded result is what callers
+/// store. On false, lambda may hold partial values. Throws std::domain_error on a
+/// non-finite coordinate (from the predicates).
 template <int D>
 bool barycentric_in(const double* const* c, const double* p, double* lambda) {
   if (pred::orient<D>(c) <= 0) return false;

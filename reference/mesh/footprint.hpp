@@ -1,9 +1,10 @@
-// The footprint of a journal range: what a span of mutations did, as plain data.
-//
-// Elements removed (as they were) and added (as they are), vertices created, removed and
-// moved (with positions before and after). Changes undone inside the range cancel out.
-// This one description serves three clients: the invariant checker's per-operation
-// check (I2, I4), the trace writer (docs/trace-format.md), and replay.
+/// \file
+/// The footprint of a journal range: what a span of mutations did, as plain data.
+///
+/// Elements removed (as they were) and added (as they are), vertices created, removed and
+/// moved (with positions before and after). Changes undone inside the range cancel out.
+/// This one description serves three clients: the invariant checker's per-operation
+/// check (I2, I4), the trace writer (docs/trace-format.md), and replay.
 #pragma once
 
 #include <algorithm>
@@ -15,27 +16,37 @@
 
 namespace revmesh {
 
+/// What a journal range did to a mesh, as plain data (see the file comment). Built by
+/// footprint_since(); read by check_operation(), trace_line() and replay.
 template <int D>
 struct Footprint {
+  /// A vertex's position in both spaces.
   struct VertexState {
+    /// The positions in world and material space.
+    ///@{
     Point<D> world, material;
+    ///@}
   };
-  std::vector<Simplex<D>> removed;  // elements present before and gone after
-  std::vector<Simplex<D>> added;    // elements present after and not before
-  std::vector<VId> new_vertices;    // created in the range and alive after
-  std::vector<VId> moved;           // alive before and after, some position changed
-  std::vector<VId> removed_vertices;
-  // The slots of `removed` and `added`, in the same order (an added element may reuse a
-  // slot the range freed).
+  std::vector<Simplex<D>> removed;    ///< elements present before and gone after
+  std::vector<Simplex<D>> added;      ///< elements present after and not before
+  std::vector<VId> new_vertices;      ///< created in the range and alive after
+  std::vector<VId> moved;             ///< alive before and after, some position changed
+  std::vector<VId> removed_vertices;  ///< alive before and dead after
+  /// The slots of `removed` and `added`, in the same order (an added element may reuse a
+  /// slot the range freed).
+  ///@{
   std::vector<EId> removed_ids, added_ids;
-  // Positions before the range of every moved or removed vertex.
+  ///@}
+  /// Positions before the range of every moved or removed vertex.
   std::map<VId, VertexState> before;
 
+  /// True iff the range changed nothing.
   bool empty() const {
     return removed.empty() && added.empty() && new_vertices.empty() && moved.empty() &&
            removed_vertices.empty();
   }
-  // Position of v before the range (v must have existed then).
+  /// Position of v in space s before the range (v must have existed then): from `before`,
+  /// else its position in m now.
   const Point<D>& position_before(const Mesh<D>& m, Space s, VId v) const {
     auto it = before.find(v);
     if (it == before.end()) return m.position(s, v);
@@ -43,7 +54,9 @@ struct Footprint {
   }
 };
 
-// Footprint of the journal records from `begin` to the end of m's journal.
+/// Footprint of the journal records from `begin` (a Mesh::mark()) to the end of m's
+/// journal, with m as it is now. Changes undone inside the range cancel out; an element
+/// removed and re-added with the same vertices counts as removed and added.
 template <int D>
 Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
   Footprint<D> fp;
@@ -123,17 +136,23 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
   return fp;
 }
 
-// What a journal range touched, as the mesh is now, for check_region: every alive
-// element added in the range or containing a vertex that moved; the vertices whose stars
-// gained or lost elements; the vertices whose stars only moved. In one pass over the
-// records, without building a footprint (a whole remeshing step may hold many thousands
-// of records). Each list sorted, without repeats.
+/// What a journal range touched, as the mesh is now, for check_region: every alive
+/// element added in the range or containing a vertex that moved; the vertices whose stars
+/// gained or lost elements; the vertices whose stars only moved. In one pass over the
+/// records, without building a footprint (a whole remeshing step may hold many thousands
+/// of records). Each list sorted, without repeats.
 template <int D>
 struct Touched {
-  std::vector<EId> elements;
+  std::vector<EId> elements;  ///< alive elements added, or containing a moved vertex
+  /// stars_changed: vertices whose stars gained or lost elements; stars_moved: vertices of
+  /// elements that a moved vertex reshaped.
+  ///@{
   std::vector<VId> stars_changed, stars_moved;
+  ///@}
 };
 
+/// The Touched sets of the journal records from `begin` to the end of m's journal: the
+/// arguments of check_region() for that range.
 template <int D>
 Touched<D> touched_since(const Mesh<D>& m, std::size_t begin) {
   const auto& j = m.journal();

@@ -1,27 +1,39 @@
-// Basic vocabulary shared by every module: ids, points, simplices, spaces.
+/// \file
+/// Basic vocabulary shared by every module: ids, points, simplices, spaces.
 #pragma once
 
 #include <array>
 #include <cstdint>
 
+/// revmesh: a two-space simplicial mesh with a journal (reference/mesh/), the exact
+/// invariant checker (invariants/), the remesher (reference/remesh/), traces and replay
+/// (reference/replay/), and the run driver (reference/run/). See docs/api.md.
 namespace revmesh {
 
+/// A vertex id: the index of a vertex slot of a Mesh (slots of removed vertices are reused).
 using VId = std::int32_t;
+/// An element id: the index of an element slot of a Mesh (slots are reused).
 using EId = std::int32_t;
+/// "No vertex / no element": a missing neighbour, a free slot, an unused entry.
 inline constexpr std::int32_t kNone = -1;
 
+/// A position in R^D (D = 2 or 3), in one space.
 template <int D>
 using Point = std::array<double, D>;
-// An element: D+1 vertex ids, positively oriented.
+/// An element: D+1 vertex ids, positively oriented.
 template <int D>
 using Simplex = std::array<VId, D + 1>;
-// A facet of an element: D vertex ids (an edge in 2D, a triangle in 3D).
+/// A facet of an element: D vertex ids (an edge in 2D, a triangle in 3D).
 template <int D>
 using Facet = std::array<VId, D>;
 
-enum class Space { world, material };
+/// The two spaces a mesh lives in: world (deformed) and material (rest).
+enum class Space {
+  world,    ///< the deformed positions, which the deformation moves
+  material  ///< the rest positions (the control mesh)
+};
 
-// True iff a simplex names one vertex twice (only broken inputs do).
+/// True iff a simplex names one vertex twice (only broken inputs do).
 template <int D>
 bool has_repeated_vertex(const Simplex<D>& s) {
   for (int i = 0; i <= D; ++i)
@@ -30,8 +42,9 @@ bool has_repeated_vertex(const Simplex<D>& s) {
   return false;
 }
 
-// The facet of simplex s opposite its local vertex i, ordered so that (facet..., s[i]) is
-// an even permutation of s: the facet followed by the vertex keeps s's orientation.
+/// The facet of simplex s opposite its local vertex i (0 <= i <= D), ordered so that
+/// (facet..., s[i]) is an even permutation of s: the facet followed by the vertex keeps s's
+/// orientation.
 template <int D>
 Facet<D> facet_of(const Simplex<D>& s, int i) {
   Facet<D> f;
@@ -46,6 +59,7 @@ Facet<D> facet_of(const Simplex<D>& s, int i) {
   return f;
 }
 
+/// "world" or "material".
 inline const char* space_name(Space s) {
   return s == Space::world ? "world" : "material";
 }
