@@ -1,4 +1,5 @@
-// Conversions between the file-level RawMesh and the two-space Mesh<D>.
+/// \file
+/// Conversions between the file-level RawMesh and the two-space Mesh<D>.
 #pragma once
 
 #include <string>
@@ -8,8 +9,9 @@
 
 namespace revmesh {
 
-// Material positions are the file's `material` data if present, else the world ones.
-// No validity is assumed; ids must be in range (the readers guarantee it).
+/// The Mesh of a RawMesh of dimension D (raw.dim must be D), with an empty journal.
+/// Material positions are the file's `material` data if present, else the world ones.
+/// No validity is assumed; ids must be in range (the readers guarantee it).
 template <int D>
 Mesh<D> to_mesh(const io::RawMesh& raw) {
   const std::size_t nv = raw.num_vertices();
@@ -26,8 +28,8 @@ Mesh<D> to_mesh(const io::RawMesh& raw) {
   return Mesh<D>::from_soup(std::move(world), std::move(material), std::move(elements));
 }
 
-// Alive vertices and elements, renumbered densely in slot order. With `with_material`
-// the material positions travel as point data.
+/// The RawMesh of m: alive vertices and elements, renumbered densely in slot order. With
+/// `with_material` the material positions travel as point data (RawMesh::material).
 template <int D>
 io::RawMesh to_raw(const Mesh<D>& m, bool with_material) {
   io::RawMesh raw;
@@ -47,7 +49,7 @@ io::RawMesh to_raw(const Mesh<D>& m, bool with_material) {
   return raw;
 }
 
-// The mesh in one space only, as world coordinates of a RawMesh.
+/// The mesh in one space only, as world coordinates of a RawMesh (no material).
 template <int D>
 io::RawMesh to_raw_space(const Mesh<D>& m, Space s) {
   io::RawMesh raw = to_raw(m, true);
