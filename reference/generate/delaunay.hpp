@@ -1,5 +1,6 @@
-// Delaunay meshes of point sets (CGAL), for the mesh generators (mesh_generators.hpp) and
-// the property tests.
+/// \file
+/// Delaunay meshes of point sets (CGAL), for the mesh generators (mesh_generators.hpp) and
+/// the property tests.
 #pragma once
 
 #include <array>
@@ -7,10 +8,12 @@
 
 namespace revmesh {
 
-// Triangles (2D) / tetrahedra (3D) of the Delaunay triangulation of the points, as
-// indices into `points`, positively oriented. Empty if the points are (nearly) all on
-// one line / plane.
+/// Triangles of the Delaunay triangulation of the points (CGAL, exact predicates), as
+/// indices into `points`, positively oriented. Empty if the points are (nearly) all on
+/// one line.
 std::vector<std::array<int, 3>> delaunay_2d(const std::vector<std::array<double, 2>>& points);
+/// Tetrahedra of the Delaunay triangulation of the points, as indices into `points`,
+/// positively oriented. Empty if the points are (nearly) all on one plane.
 std::vector<std::array<int, 4>> delaunay_3d(const std::vector<std::array<double, 3>>& points);
 
 }  // namespace revmesh
