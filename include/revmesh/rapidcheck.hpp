@@ -1,13 +1,16 @@
-// RapidCheck generators of valid but nasty meshes, for other people's C++ property tests.
-//
-//   #include <revmesh/rapidcheck.hpp>      // link revmesh::revmesh_generators
-//   RC_GTEST_PROP(MyRemesher, KeepsTheMeshValid, (const revmesh::gen::TetMesh& m)) {...}
-//
-// A mesh is drawn as the small choices behind it -- its kind (mesh_generators.hpp:
-// structured grid, Delaunay of lattice points, cospherical lattice points, sliver, cap,
-// needle), a grid size, lattice points, the exponent k of the near-degenerate distance
-// 2^-k -- and then built by revmesh::gen, which checks it valid. So RapidCheck shrinks a
-// failing mesh to few points, small coordinates and the plainest kinds.
+/// \file
+/// RapidCheck generators of valid but nasty meshes, for other people's C++ property tests.
+///
+/// \code
+///   #include <revmesh/rapidcheck.hpp>      // link revmesh::revmesh_generators
+///   RC_GTEST_PROP(MyRemesher, KeepsTheMeshValid, (const revmesh::gen::TetMesh& m)) {...}
+/// \endcode
+///
+/// A mesh is drawn as the small choices behind it -- its kind (mesh_generators.hpp:
+/// structured grid, Delaunay of lattice points, cospherical lattice points, sliver, cap,
+/// needle), a grid size, lattice points, the exponent k of the near-degenerate distance
+/// 2^-k -- and then built by revmesh::gen, which checks it valid. So RapidCheck shrinks a
+/// failing mesh to few points, small coordinates and the plainest kinds.
 #pragma once
 
 #include <rapidcheck.h>
@@ -21,19 +24,24 @@
 
 namespace revmesh::gen {
 
-// A generated mesh: `dim` coordinates per point, dim + 1 positively oriented 0-based
-// vertex ids per cell, material = world.
+/// A generated mesh: `dim` coordinates per point, dim + 1 positively oriented 0-based
+/// vertex ids per cell, material = world. Valid (I1-I3), checked exactly when generated.
 struct GeneratedMesh {
-  int dim = 2;
-  std::string kind;
-  std::vector<double> points;
-  std::vector<std::int64_t> cells;
+  int dim = 2;                      ///< 2 or 3
+  std::string kind;                 ///< the generator's kind (mesh_kinds())
+  std::vector<double> points;       ///< dim coordinates per point
+  std::vector<std::int64_t> cells;  ///< dim + 1 vertex ids per cell
+  /// Number of points.
   std::size_t num_points() const { return points.size() / dim; }
+  /// Number of cells.
   std::size_t num_cells() const { return cells.size() / (dim + 1); }
 };
+/// A generated triangle mesh (dim 2): the type RapidCheck draws for 2D properties.
 struct TriangleMesh : GeneratedMesh {};
+/// A generated tetrahedral mesh (dim 3): the type RapidCheck draws for 3D properties.
 struct TetMesh : GeneratedMesh {};
 
+/// The GeneratedMesh of raw (its world positions and cells), named `kind`.
 inline GeneratedMesh from_raw(const io::RawMesh& raw, const std::string& kind) {
   GeneratedMesh m;
   m.dim = raw.dim;
@@ -43,8 +51,9 @@ inline GeneratedMesh from_raw(const io::RawMesh& raw, const std::string& kind) {
   return m;
 }
 
-// Meshes of dimension dim with at most about max_points drawn points (on the lattice of
-// spacing 1/16).
+/// Meshes of dimension dim with at most about max_points drawn points (on the lattice of
+/// spacing 1/16), of every kind; each shrinks towards fewer points, smaller coordinates and
+/// plainer kinds.
 inline rc::Gen<GeneratedMesh> meshes(int dim, int max_points = 24) {
   return rc::gen::exec([dim, max_points] {
     std::vector<std::string> kinds = {"grid", "snapped", "delaunay", "cap", "needle"};
@@ -75,6 +84,7 @@ inline rc::Gen<GeneratedMesh> meshes(int dim, int max_points = 24) {
   });
 }
 
+/// How RapidCheck prints a failing mesh: its kind, sizes and points.
 inline void showValue(const GeneratedMesh& m, std::ostream& os) {
   os << m.kind << " mesh, " << m.num_points() << " points, " << m.num_cells() << " cells; points:";
   for (std::size_t i = 0; i < m.points.size(); ++i) os << (i % m.dim ? "," : " ") << m.points[i];
@@ -82,17 +92,22 @@ inline void showValue(const GeneratedMesh& m, std::ostream& os) {
 
 }  // namespace revmesh::gen
 
+/// RapidCheck's namespace: the Arbitrary instances that let a property take a mesh.
 namespace rc {
+/// Any valid triangle mesh: revmesh::gen::meshes(2).
 template <>
 struct Arbitrary<revmesh::gen::TriangleMesh> {
+  /// The generator.
   static Gen<revmesh::gen::TriangleMesh> arbitrary() {
     return gen::map(revmesh::gen::meshes(2), [](revmesh::gen::GeneratedMesh m) {
       return revmesh::gen::TriangleMesh{std::move(m)};
     });
   }
 };
+/// Any valid tetrahedral mesh: revmesh::gen::meshes(3).
 template <>
 struct Arbitrary<revmesh::gen::TetMesh> {
+  /// The generator.
   static Gen<revmesh::gen::TetMesh> arbitrary() {
     return gen::map(revmesh::gen::meshes(3), [](revmesh::gen::GeneratedMesh m) {
       return revmesh::gen::TetMesh{std::move(m)};
