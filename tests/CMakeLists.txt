@@ -116,3 +116,10 @@ set_tests_properties(manual_examples PROPERTIES LABELS unit TIMEOUT 300)
 add_test(NAME manual_figures COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/draw_operations.py
   $<TARGET_FILE:revmesh> ${PROJECT_SOURCE_DIR}/docs/figures --check)
 set_tests_properties(manual_figures PROPERTIES LABELS unit TIMEOUT 300)
+# The API docs (docs/api.md): doxygen on the installed headers (docs/Doxyfile) gives no
+# warning, so every public name is documented; and the check fails on an undocumented one.
+find_program(DOXYGEN_EXECUTABLE doxygen
+  DOC "Doxygen for the API docs and their test (Debian: apt-get install doxygen)")
+add_test(NAME api_docs COMMAND ${PROJECT_SOURCE_DIR}/tests/api_docs.sh "${DOXYGEN_EXECUTABLE}"
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/api_docs)
+set_tests_properties(api_docs PROPERTIES LABELS unit TIMEOUT 120)
