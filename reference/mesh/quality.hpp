@@ -80,9 +80,10 @@ struct MeasureConfig {
 /// The selected measure of a mesh's elements, in world space unless told otherwise.
 ///
 /// Every value has its sign made exact with pred::orient: an element whose exact
-/// orientation is 0 gets quality 0 (energy +inf), a negative one a negative quality
-/// (energy +inf), a positive one a positive quality and a finite energy, even where the
-/// double formula rounds otherwise.
+/// orientation is 0 gets quality 0, a negative one a negative quality, a positive one a
+/// positive quality, even where the double formula rounds otherwise; the energy of an
+/// element that is not positive (exactly; with the rest reference, in material space too)
+/// is +inf.
 template <int D>
 class Measure {
  public:
