@@ -880,8 +880,8 @@ TEST(Write, StreamedVtuReadsBackBitForBit) {
     int texts = 0;
     for (std::string line; std::getline(in, line);) {
       if (line.rfind("          ", 0) != 0) continue;
-      const std::size_t pad = line.find('=');
-      if (pad != std::string::npos) EXPECT_GE(pad + 2, line.size()) << "padding inside a text";
+      const std::size_t pad = std::min(line.find('='), line.size());
+      EXPECT_GE(pad + 2, line.size()) << "padding inside a text";
       ++texts;
     }
     EXPECT_EQ(texts, 6);  // material, flag, points, connectivity, offsets, types
