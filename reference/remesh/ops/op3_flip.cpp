@@ -25,8 +25,10 @@
 // Both are precondition-checked combinatorially (the new edge / face / diagonals must not
 // exist already: the new tets would otherwise share them with the rest of the mesh) and
 // judged by attempt(): every new tet positive in both spaces, the worst one better.
-// Boundary faces and edges are never flipped here (the coplanar 2-2 / 4-4 flips
-// are not implemented; docs/decisions.md).
+// Boundary faces and edges are never flipped here: a boundary edge whose two boundary faces
+// are exactly coplanar gets the 2-2 flip (op3_flip22.cpp), and an edge removal of four
+// tets whose new diagonal is coplanar with the old edge is the 4-4 flip (trace op
+// `flip44`).
 #include <algorithm>
 #include <cstdint>
 #include <limits>
