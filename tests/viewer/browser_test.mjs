@@ -253,6 +253,26 @@ const cases = {
           compareMesh(st, report, lines, k);
         }
       }
+      // A line that changes no topology (a deformation step, a smoothing) only redraws the
+      // faces already drawn: stepping onto one, and back, draws what a rebuild draws; with
+      // the clipping plane on too, where elements cross it.
+      for (const clip of [null, 0.2]) {
+        if (clip !== null) await hook(page, 'setClip', 'x', clip);  // the twist moves x: elements cross
+        for (const op of ['deform', 'smoothing']) {
+          // The first such line after an operation line of another kind (not the header).
+          const k = lines.findIndex((l, i) => l.op === op && i > 1 && lines[i - 1].op !== 'deform' && lines[i - 1].op !== op) + 1;
+          const on = await hook(page, 'gotoLine', k);
+          equal(on.op, op, `on the ${op} line ${k}`);
+          for (const dir of [-1, 1]) {
+            const st = await hook(page, 'step', dir);
+            equal(st.line, dir > 0 ? k : k - 1, `stepped ${dir > 0 ? 'onto' : 'back over'} line ${k}`);
+            const fast = await hook(page, 'facesDigest');
+            const full = await hook(page, 'rebuiltDigest');
+            equal(fast, full, `${op} line ${k}, step ${dir > 0 ? 'onto it' : 'back'}${clip !== null ? ', clipped' : ''}: the faces a rebuild draws`);
+          }
+        }
+        if (clip !== null) await hook(page, 'setClip', 'none', 0);
+      }
       // Stepping back undoes exactly: line k again after going past it and back.
       const k = lines.findIndex((l) => l.op === 'insertion') + 1;
       const there = await hook(page, 'gotoLine', k);

@@ -429,6 +429,10 @@ window.revmeshViewer = {
   setEdges: (on) => (viewer.setEdges(on), viewer.state()),
   showIds: (on) => (($('ids').checked = on), (viewer.showIds = on), viewer.update(), viewer.state()),
   focus: () => (viewer.focus(), viewer.state()),
+  // Each view's drawn triangles, hashed; and the same after rebuilding both views from the
+  // model (what the views draw must not depend on how the page got to this line).
+  facesDigest: () => viewer.panels.map((p) => p.facesDigest()),
+  rebuiltDigest: () => (viewer.panels.forEach((p) => p.rebuild(viewer.scale)), viewer.update(), viewer.panels.map((p) => p.facesDigest())),
   // Non-background pixels of the world and material views, read right after drawing.
   drawnPixels: () => viewer.panels.map((p) => p.drawnPixels()),
 };

@@ -54,6 +54,7 @@ export class Model {
   // slots whose drawing may have changed.
   forward(dirty) {
     const line = this.lines[this.position];
+    if (changesTopology(line)) dirty.topology = true;
     const { D, K } = this;
     const rec = [];
     const set = (array, i, v) => {
@@ -126,6 +127,7 @@ export class Model {
     for (let j = rec.length - 3; j >= 0; j -= 3) rec[j][rec[j + 1]] = rec[j + 2];
     this.position--;
     const line = this.lines[this.position];
+    if (changesTopology(line)) dirty.topology = true;
     for (const e of line.removed) dirty.add(e);
     const K = this.K;
     for (let j = 0; j < line.added.length; j += K + 1) dirty.add(line.added[j]);
@@ -149,4 +151,11 @@ export class Model {
   currentGhost() {
     return this.position > 0 ? this.undo[this.position - 1].ghost : null;
   }
+}
+
+// Does the line add or remove elements or change adjacency (and with it which faces are
+// drawn)? A line that only moves vertices and changes values (a deformation step, a
+// smoothing) does not: \`dirty.topology\` stays unset and the views only redraw.
+function changesTopology(line) {
+  return line.removed.length > 0 || line.added.length > 0 || line.adjacency.length > 0 || line.links.length > 0;
 }

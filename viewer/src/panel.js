@@ -418,6 +418,7 @@ export class Panel {
   // faces show or hide when an element appears, disappears or crosses the plane.
   refresh(dirty, scale) {
     const m = this.model;
+    if (!dirty.topology && this.redraw(dirty, scale)) return;
     if (dirty.size * 4 > m.elementSlots()) return this.rebuild(scale);
     for (const e of dirty) this.kept[e] = this.keeps(e) ? 1 : 0;
     const todo = new Set(dirty);
@@ -429,6 +430,17 @@ export class Panel {
         }
     for (const e of todo) for (let i = 0; i < this.F; i++) this.refreshFace(e, i, scale);
   }
+  // Lines that changed no topology (a deformation step moves thousands of vertices and
+  // recolours tens of thousands of elements): if no element entered or left the clipped
+  // part either, the same faces are drawn, so only the drawn faces of the elements in
+  // `dirty` are written again, instead of a rebuild of every face. False if some element
+  // did cross the clipping plane (then refresh() does the full work).
+  redraw(dirty, scale) {
+    for (const e of dirty) if ((this.keeps(e) ? 1 : 0) !== this.kept[e]) return false;
+    const F = this.F;
+    for (const e of dirty) for (let i = 0; i < F; i++) if (this.slot[e * F + i] >= 0) this.refreshFace(e, i, scale);
+    return true;
+  }
   rebuild(scale) {
     const m = this.model;
     const E = m.elementSlots();
@@ -438,6 +450,21 @@ export class Panel {
     for (let e = 0; e < E; e++) for (let i = 0; i < this.F; i++) faces += this.shows(e, i) ? 1 : 0;
     this.buffer.clear(Math.ceil(faces * 1.25) + 64);
     for (let e = 0; e < E; e++) for (let i = 0; i < this.F; i++) this.refreshFace(e, i, scale);
+  }
+  // For the tests: the drawn triangles (positions and colours) as one sorted list,
+  // hashed, so that two ways of arriving at the same drawing can be compared.
+  facesDigest() {
+    const b = this.buffer;
+    const free = new Set(b.free);
+    const tris = [];
+    for (let s = 0; s < b.used; s++) {
+      if (free.has(s)) continue;
+      tris.push(Array.from(b.pos.subarray(s * 9, s * 9 + 9)).join(',') + ';' + Array.from(b.col.subarray(s * 9, s * 9 + 9)).join(','));
+    }
+    tris.sort();
+    let h = 2166136261;
+    for (const t of tris) for (let i = 0; i < t.length; i++) h = Math.imul(h ^ t.charCodeAt(i), 16777619) >>> 0;
+    return { triangles: tris.length, hash: h };
   }
   faceCount() {
     return this.buffer.capacity - this.buffer.free.length;
