@@ -303,13 +303,15 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
                 const std::vector<VId>* fans_to = nullptr) {
   const auto& star = m.incident(v);
   if (star.empty()) return;
-  // Connectivity by a walk across facets containing v. The star is sorted, so an
-  // element's place in it is a binary search; `reached` marks the places walked to.
-  thread_local std::vector<std::uint8_t> reached;
+  // Connectivity by a walk across facets containing v. `state` is indexed by element
+  // slot (0: not in the star, 1: in it, 2: walked to); it is all 0 between calls.
+  thread_local std::vector<std::uint8_t> state;
   thread_local std::vector<EId> todo;
-  reached.assign(star.size(), 0);
+  if (state.size() < static_cast<std::size_t>(m.element_slots()))
+    state.resize(m.element_slots(), 0);
+  for (EId e : star) state[e] = 1;
   todo.assign(1, star[0]);
-  reached[0] = 1;
+  state[star[0]] = 2;
   std::size_t count = 1;
   bool boundary = false, foreign = false;
   while (!todo.empty()) {
@@ -323,19 +325,19 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
         boundary = true;
         continue;
       }
-      const auto it = std::lower_bound(star.begin(), star.end(), f);
-      if (it == star.end() || *it != f) {
+      const std::uint8_t st = static_cast<std::size_t>(f) < state.size() ? state[f] : 0;
+      if (st == 0) {
         foreign = true;  // a neighbour across a facet of v that does not contain v
         continue;
       }
-      const std::size_t at = static_cast<std::size_t>(it - star.begin());
-      if (!reached[at]) {
-        reached[at] = 1;
+      if (st == 1) {
+        state[f] = 2;
         ++count;
         todo.push_back(f);
       }
     }
   }
+  for (EId e : star) state[e] = 0;
   if (count != star.size() || foreign) {
     const std::size_t seen_size = count;
     Violation viol;
