@@ -1031,6 +1031,26 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     after_ids.push_back(e);
   }
   const std::size_t n_added = after_ids.size();
+  // A vertex the operation left in no element is a bug of the operation (it must remove
+  // the vertex: docs/decisions.md, "Vertices left in no element die"): the vertices of
+  // removed elements and the new vertices, if alive, must each be in an element. (A mesh
+  // given with isolated vertices is fine: check_mesh does not judge them.)
+  {
+    std::vector<VId> held(fp.new_vertices.begin(), fp.new_vertices.end());
+    for (const auto& s : fp.removed) held.insert(held.end(), s.begin(), s.end());
+    std::sort(held.begin(), held.end());
+    held.erase(std::unique(held.begin(), held.end()), held.end());
+    for (VId v : held)
+      if (m.vertex_alive(v) && m.incident(v).empty()) {
+        Violation viol{Invariant::I3_manifold,
+                       "vertex_in_no_element",
+                       {},
+                       {v},
+                       "the operation left vertex " + std::to_string(v) +
+                           " in no element without removing it"};
+        r.add(std::move(viol), opt.max_examples);
+      }
+  }
   std::vector<Simplex<D>> survivors;
   for (VId v : fp.moved)
     for (EId e : m.incident(v))

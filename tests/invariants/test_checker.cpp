@@ -281,3 +281,139 @@ TEST(Checker, EachConnectedPieceOfABoundaryChangeIsFlatOnItsOwn) {
   const auto bad = flip_all(bent);
   EXPECT_TRUE(bad.has("boundary_changed")) << bad.summary();
 }
+
+// ---- issue 14: the bug classes no test caught -----------------------------------------
+
+// A tet (and a triangle) degenerate in material space only: world positions fine,
+// material positions on one plane (line). I1 must report it, in the whole-mesh, the
+// local and the per-operation check; the world check must not.
+TEST(Checker, DegenerateInMaterialOnlyIsI1) {
+  {
+    std::vector<Point<3>> world = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    std::vector<Point<3>> material = world;
+    material[3] = {0.25, 0.25, 0};  // on the plane of the other three
+    auto m = Mesh<3>::from_soup(world, material, {{0, 1, 2, 3}});
+    const auto r = check_mesh(m);
+    EXPECT_TRUE(r.has("degenerate_material")) << r.summary();
+    EXPECT_TRUE(r.has(Invariant::I1_material));
+    EXPECT_FALSE(r.has(Invariant::I2_world));
+    EXPECT_EQ(r.material.degenerate, 1);
+    EXPECT_EQ(r.world.positive, 1);
+    EXPECT_TRUE(check_local(m, {0}).has("degenerate_material"));
+    // As an operation: the tet added to an empty mesh (its measure changes too).
+    auto n = Mesh<3>::from_soup(world, material, {});
+    const auto mark = n.mark();
+    n.add_element({0, 1, 2, 3});
+    EXPECT_TRUE(check_operation(n, footprint_since(n, mark)).has("degenerate_material"));
+  }
+  {
+    // The same in 2D, inside a grid: the centre vertex moved, in material space only, to
+    // the midpoint of the opposite edge of one of its triangles. The world stays valid.
+    auto m = fixtures::grid2(2, 2);
+    const VId c = 4;
+    ASSERT_EQ(m.material(c), (Point<2>{1, 1}));
+    const auto& s = m.element(m.incident(c)[0]);
+    Point<2> mid{};
+    int k = 0;
+    for (VId w : s)
+      if (w != c) {
+        for (int i = 0; i < 2; ++i) mid[i] += m.material(w)[i] / 2;
+        ++k;
+      }
+    ASSERT_EQ(k, 2);
+    m.set_material(c, mid);
+    const auto r = check_mesh(m);
+    EXPECT_TRUE(r.has("degenerate_material")) << r.summary();
+    EXPECT_FALSE(r.has(Invariant::I2_world)) << r.summary();
+  }
+}
+
+// The orphan-vertex rule. An operation that leaves a vertex in no element without
+// removing it is a bug, reported by check_operation (vertex_in_no_element); a mesh given
+// with isolated vertices is information only (check_mesh: valid).
+TEST(Checker, AnOperationMayNotLeaveAVertexInNoElement) {
+  // A fan of six triangles around vertex 0, re-triangulated without it (as a contraction
+  // or an insertion cavity would), but vertex 0 left alive: same area, same boundary,
+  // every triangle positive. Only the orphan is wrong.
+  auto m = fixtures::fan(6);
+  const auto mark = m.mark();
+  for (EId e = 0; e < 6; ++e) m.remove_element(e);
+  for (const Simplex<2>& s :
+       {Simplex<2>{1, 2, 3}, Simplex<2>{1, 3, 4}, Simplex<2>{1, 4, 5}, Simplex<2>{1, 5, 6}})
+    m.add_element(s);
+  ASSERT_TRUE(m.incident(0).empty());
+  const auto r = check_operation(m, footprint_since(m, mark));
+  ASSERT_TRUE(r.has("vertex_in_no_element")) << r.summary();
+  for (const auto& v : r.violations)
+    if (v.kind == "vertex_in_no_element") {
+      EXPECT_EQ(v.vertices, (std::vector<std::int64_t>{0}));
+      EXPECT_EQ(v.invariant, Invariant::I3_manifold);
+    }
+  EXPECT_EQ(r.violations.size(), 1u) << r.summary();
+  // The same change with the vertex removed, as the operations do it, is valid.
+  m.remove_vertex(0);
+  const auto ok = check_operation(m, footprint_since(m, mark));
+  EXPECT_TRUE(ok.ok()) << ok.summary();
+  // A new vertex the operation created and left in no element is one too.
+  auto q = fixtures::quad();
+  const auto qmark = q.mark();
+  q.add_vertex({0.5, 0.25}, {0.5, 0.25});
+  EXPECT_TRUE(check_operation(q, footprint_since(q, qmark)).has("vertex_in_no_element"));
+}
+
+TEST(Checker, AnInputMeshWithIsolatedVerticesIsValid) {
+  auto m = fixtures::make<3>({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {5, 5, 5}, {-1, 2, 3}},
+                             {{0, 1, 2, 3}});
+  const auto r = check_mesh(m);
+  EXPECT_TRUE(r.ok()) << r.summary();
+  auto t = fixtures::make<2>({{0, 0}, {1, 0}, {0, 1}, {0.25, 0.25}}, {{0, 1, 2}});
+  EXPECT_TRUE(check_mesh(t).ok()) << check_mesh(t).summary();  // even inside an element
+}
+
+// The checker mutants of issue 14.
+// (1) Boundary ridges must be seen with opposite orientations by their two boundary
+// facets.
+TEST(Checker, BoundaryRidgeOfEqualOrientationIsNamed) {
+  // The quad's triangle (0 1 2), alone at corner 1, flipped: at vertices 0 and 2 its
+  // boundary edges now run the same way as those of (0 2 3).
+  auto m = fixtures::quad();
+  const EId e = 0;
+  auto s = m.element(e);
+  m.remove_element(e);
+  std::swap(s[1], s[2]);
+  m.add_element(s);
+  const auto r = check_mesh(m);
+  bool equal_orientation = false;
+  for (const auto& v : r.violations)
+    equal_orientation =
+        equal_orientation || (v.kind == "boundary_not_closed" &&
+                              v.message.find("equal orientation") != std::string::npos);
+  EXPECT_TRUE(equal_orientation) << r.summary();
+  // The local check sees it too.
+  const auto l = check_local(m, {e});
+  bool local_equal = false;
+  for (const auto& v : l.violations)
+    local_equal = local_equal || (v.kind == "boundary_not_closed" &&
+                                  v.message.find("equal orientation") != std::string::npos);
+  EXPECT_TRUE(local_equal) << l.summary();
+}
+
+// (2) A facet in exactly three elements is named as such by the local and the
+// per-operation check too (check_mesh: FacetInThreeElements).
+TEST(Checker, FacetInThreeElementsLocallyAndInAnOperation) {
+  auto m = fixtures::make<2>({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {2, -1}}, {{0, 1, 2}, {0, 2, 3}});
+  const auto mark = m.mark();
+  const EId g = m.add_element({0, 4, 2});  // glued on the diagonal 0-2
+  const auto l = check_local(m, {g});
+  EXPECT_TRUE(l.has("facet_in_3_elements")) << l.summary();
+  const auto o = check_operation(m, footprint_since(m, mark));
+  EXPECT_TRUE(o.has("facet_in_3_elements")) << o.summary();
+  // In 3D: a third tet on the face (0 1 2) of two_on_face.
+  auto t = fixtures::two_on_face();
+  const auto tmark = t.mark();
+  const VId x = t.add_vertex({0.3, 0.3, 2}, {0.3, 0.3, 2});
+  const EId h = t.add_element({0, 1, 2, x});
+  const auto l3 = check_local(t, {h});
+  EXPECT_TRUE(l3.has("facet_in_3_elements")) << l3.summary();
+  EXPECT_TRUE(check_operation(t, footprint_since(t, tmark)).has("facet_in_3_elements"));
+}
