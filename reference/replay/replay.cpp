@@ -383,12 +383,21 @@ std::optional<ReplayLine> check_removed(const Mesh<D>& m, const TraceLine<D>& t)
   return std::nullopt;
 }
 
-// Removes each removed element; the vertices they held that are now in no element.
+// Removes each removed element; `orphans` gets the vertices they held that are now in no
+// element. Every lookup is checked, although check_removed has vouched for each element
+// (a guard is no reason for a crash): an element no longer there, as one removed twice
+// is the second time, is a failure.
 template <int D>
-std::vector<VId> remove_elements(Mesh<D>& m, const TraceLine<D>& t) {
+std::optional<ReplayLine> remove_elements(Mesh<D>& m, const TraceLine<D>& t,
+                                          std::vector<VId>& orphans) {
   std::vector<VId> held;
   for (const auto& s : t.remove) {
-    m.remove_element(m.find_element(s));
+    const EId e = m.find_element(s);
+    if (e == kNone)
+      return element_failure<D>(
+          "no_such_element", s,
+          "removed element " + ids_text(s) + " is not in the mesh (removed twice in this line?)");
+    m.remove_element(e);
     held.insert(held.end(), s.begin(), s.end());
   }
   std::sort(held.begin(), held.end());
@@ -396,14 +405,15 @@ std::vector<VId> remove_elements(Mesh<D>& m, const TraceLine<D>& t) {
   held.erase(
       std::remove_if(held.begin(), held.end(), [&](VId v) { return !m.incident(v).empty(); }),
       held.end());
-  return held;
+  orphans = std::move(held);
+  return std::nullopt;
 }
 
 // Applies everything but the final vertex clean-up. Returns a failure, if any.
 template <int D>
 std::optional<ReplayLine> apply_line(Mesh<D>& m, const TraceLine<D>& t, bool deform,
                                      std::vector<VId>& orphans) {
-  orphans = remove_elements(m, t);
+  if (auto bad = remove_elements(m, t, orphans)) return bad;
   for (const auto& nv : t.new_vertices) {
     // A vertex that has just lost its last element dies first, so its id can be reused.
     const auto o = std::find(orphans.begin(), orphans.end(), nv.id);
@@ -425,6 +435,16 @@ std::optional<ReplayLine> apply_line(Mesh<D>& m, const TraceLine<D>& t, bool def
         return trace_failure("dead_vertex", ids_of<D>(s),
                              "added element " + ids_text(s) + " uses vertex " + std::to_string(v) +
                                  ", which does not exist");
+    // An element on the same vertices is already there: added twice (in this line or
+    // since an earlier one), or added without removing the old one.
+    if (const EId there = m.find_element(s); there != kNone) {
+      ReplayLine r =
+          element_failure<D>("duplicate_element", s,
+                             "added element " + ids_text(s) + " is already in the mesh (as " +
+                                 ids_text(m.element(there)) + "): added twice?");
+      r.elements = {there};
+      return r;
+    }
     m.add_element(s);
   }
   for (const auto& mv : t.moved) {

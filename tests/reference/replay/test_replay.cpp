@@ -282,6 +282,71 @@ TEST(Replay2D, UnreadableLinesNameTheLine) {
   }
 }
 
+// An element removed twice, or added twice, within one line or across lines: a clear
+// verdict naming the element, never a crash (replay checks every lookup, so even without
+// its duplicate guard the second removal is a verdict, not a dereference of no element).
+TEST(Replay2D, ElementsRemovedOrAddedTwice) {
+  const Mesh<2> m = two_squares();
+  auto expect = [&](const std::string& trace, const std::string& want,
+                    std::vector<std::int64_t> element) {
+    const ReplayReport r = replay_text(m, trace);
+    EXPECT_EQ(headline(r), want) << trace;
+    ASSERT_TRUE(r.failure());
+    EXPECT_EQ(r.failure()->element_vertices, (std::vector<std::vector<std::int64_t>>{element}))
+        << trace;
+    EXPECT_EQ(r.exit_code(), 1);
+  };
+  // Removed twice in one line, as written and as an even permutation.
+  expect(R"({"op":"flip","remove":[[0,1,4],[0,1,4]],"add":[[0,1,3],[1,4,3]]})"
+         "\n",
+         "1 trace duplicate_element", {0, 1, 4});
+  expect(R"({"op":"flip","remove":[[0,1,4],[4,0,1],[0,4,3]],"add":[[0,1,3],[1,4,3]]})"
+         "\n",
+         "1 trace duplicate_element", {4, 0, 1});
+  // Removed again by a later line: no longer there.
+  expect(std::string(kFlipSequence).substr(0, std::string(kFlipSequence).find('\n') + 1) +
+             R"({"op":"flip","remove":[[0,1,4],[1,2,5]],"add":[[0,1,5],[1,2,4]]})"
+             "\n",
+         "2 trace no_such_element", {0, 1, 4});
+  // Added twice in one line (also with the other orientation), and added again by a
+  // later line without being removed.
+  expect(R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[0,1,3],[1,4,3]]})"
+         "\n",
+         "1 trace duplicate_element", {0, 1, 3});
+  expect(R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,3],[3,1,0]]})"
+         "\n",
+         "1 trace duplicate_element", {3, 1, 0});
+  expect(R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,3]]})"
+         "\n"
+         R"({"op":"glue","remove":[],"add":[[1,4,3]]})"
+         "\n",
+         "2 trace duplicate_element", {1, 4, 3});
+  // Removed and added again in the same line is no duplicate: a line that changes
+  // nothing is valid.
+  EXPECT_TRUE(replay_text(m, R"({"op":"x","remove":[[0,1,4]],"add":[[0,1,4]]})"
+                             "\n")
+                  .ok());
+}
+
+TEST(Replay3D, TetrahedraRemovedOrAddedTwice) {
+  const Mesh<3> m = fixtures::two_on_face();
+  const std::string flip =
+      R"({"op":"flip23","remove":[[0,1,2,3],[0,2,1,4]],"add":[[0,1,4,3],[1,2,4,3],[2,0,4,3]]})"
+      "\n";
+  EXPECT_EQ(headline(replay_text(m, R"({"op":"flip23","remove":[[0,1,2,3],[0,1,2,3],[0,2,1,4]],)"
+                                    R"("add":[[0,1,4,3],[1,2,4,3],[2,0,4,3]]})"
+                                    "\n")),
+            "1 trace duplicate_element");
+  EXPECT_EQ(headline(replay_text(m, R"({"op":"flip23","remove":[[0,1,2,3],[0,2,1,4]],)"
+                                    R"("add":[[0,1,4,3],[1,2,4,3],[2,0,4,3],[1,2,4,3]]})"
+                                    "\n")),
+            "1 trace duplicate_element");
+  EXPECT_EQ(headline(replay_text(m, flip + flip)), "2 trace no_such_element");
+  EXPECT_EQ(headline(replay_text(m, flip + R"({"op":"x","remove":[],"add":[[0,1,4,3]]})"
+                                           "\n")),
+            "2 trace duplicate_element");
+}
+
 // ---- 3D -----------------------------------------------------------------------------
 
 TEST(Replay3D, Flip23Then32RoundTrip) {
@@ -473,6 +538,25 @@ TEST(ReplayCli, ExitCodesAndMessages) {
 }
 
 // ---- headers, 2D z, verdicts ----------------------------------------------------------
+
+// `revmesh check MESH --rest REST`: a triangle degenerate in the rest (material) mesh
+// only makes the mesh invalid (exit 1, I1), although the world mesh alone is valid.
+TEST(CheckCli, RestMeshDegenerateInMaterialOnlyIsInvalid) {
+  const fs::path dir = scratch("check_rest");
+  const Mesh<2> world = two_squares();
+  io::write_mesh((dir / "world.vtu").string(), to_raw(world, true));
+  Mesh<2> rest = two_squares();
+  rest.set_world(4, {0.5, 0});  // (0 1 4) flat: 4 on the edge 0-1
+  io::write_mesh((dir / "rest.vtu").string(), to_raw(rest, true));
+  std::string text;
+  EXPECT_EQ(revmesh_cli("check " + (dir / "world.vtu").string(), dir / "out.txt", text), 0) << text;
+  EXPECT_EQ(revmesh_cli(
+                "check " + (dir / "world.vtu").string() + " --rest " + (dir / "rest.vtu").string(),
+                dir / "out.txt", text),
+            1)
+      << text;
+  EXPECT_NE(text.find("degenerate_material"), std::string::npos) << text;
+}
 
 TEST(ReplayHeader, TiesATraceToItsStartMesh) {
   const Mesh<2> m = two_squares();
