@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 
 #include "fixtures.hpp"
@@ -170,6 +171,68 @@ TEST(EdgeRemoval, ChoosesTheOnlyValidTriangulationOfAReflexRing) {
     EXPECT_FALSE(m.elements_around_edge(2, 4).empty()) << h;
     EXPECT_TRUE(m.elements_around_edge(3, 5).empty()) << h;
   }
+}
+
+// The link condition of edge removal: a ring diagonal that its triangulation would
+// create must not exist already. For rings of 4 to 7 (regular, and with one vertex pulled
+// in towards the edge, which forces the diagonals onto that vertex), with every ring
+// vertex in turn listed first, and for every diagonal the removal chooses on its own: the
+// same mesh with one more tetrahedron on that diagonal (far off, below the ring) must be
+// refused with link_condition and left as it was.
+Mesh<3> ring_with(int n, double h, int first, int pulled, const std::vector<Simplex<3>>& extra,
+                  std::vector<Point<3>> extra_pts) {
+  std::vector<Point<3>> pts = {{0, 0, -h}, {0, 0, h}};
+  for (int k = 0; k < n; ++k) {
+    const int g = (k + first) % n;  // ring vertex 2 + k sits at angle position g
+    const double a = 2 * M_PI * g / n, r = g == pulled ? 0.3 : 1.0;
+    pts.push_back({r * std::cos(a), r * std::sin(a), 0});
+  }
+  pts.insert(pts.end(), extra_pts.begin(), extra_pts.end());
+  std::vector<Simplex<3>> els;
+  for (int k = 0; k < n; ++k) els.push_back({0, 1, 2 + k, 2 + (k + 1) % n});
+  els.insert(els.end(), extra.begin(), extra.end());
+  return fixtures::make<3>(pts, els);
+}
+
+TEST(EdgeRemoval, RefusesADiagonalThatExistsAtEveryRingPosition) {
+  RemeshConfig cfg;
+  cfg.verify = VerifyMode::off;  // the witness tet overlaps the ring: only the reason counts
+  int witnessed = 0;
+  std::set<int> positions;  // ring positions (in the listing) that had a diagonal tested
+  for (int n = 4; n <= 7; ++n)
+    for (int pulled : {-1, 0})
+      for (int first = 0; first < n; ++first)
+        for (double h : {0.5, 1.0, 2.5}) {
+          auto clean = ring_with(n, h, first, pulled, {}, {});
+          Remesher<3> r0(clean, Measure<3>(), cfg);
+          if (r0.remove_edge(0, 1) != Reason::ok) continue;
+          for (VId p = 2; p < 2 + n; ++p)
+            for (VId q = p + 2; q < 2 + n; ++q) {
+              if (p == 2 && q == n + 1) continue;                      // ring neighbours
+              if (clean.elements_around_edge(p, q).empty()) continue;  // not chosen
+              // A positive tet on the diagonal p-q with two new vertices far below.
+              const VId x = 2 + n, y = 3 + n;
+              Simplex<3> w = {p, q, x, y};
+              const std::vector<Point<3>> far = {{0, 0, -20}, {0.5, 0.7, -21}};
+              auto m = ring_with(n, h, first, pulled, {w}, far);
+              if (pred::orient<3>(m.corners(Space::world, n).data()) < 0) {
+                std::swap(w[2], w[3]);
+                m = ring_with(n, h, first, pulled, {w}, far);
+              }
+              ASSERT_GT(pred::orient<3>(m.corners(Space::world, n).data()), 0);
+              const auto snapshot = m;
+              Remesher<3> r(m, Measure<3>(), cfg);
+              EXPECT_EQ(r.remove_edge(0, 1), Reason::link_condition)
+                  << "n " << n << " pulled " << pulled << " first " << first << " h " << h
+                  << " diagonal " << p << "-" << q;
+              EXPECT_EQ(m.first_difference(snapshot), "");
+              positions.insert(p - 2);
+              positions.insert(q - 2);
+              ++witnessed;
+            }
+        }
+  EXPECT_GT(witnessed, 50);
+  EXPECT_EQ(positions.size(), 7u) << "a diagonal at every position of the listing";
 }
 
 // ---- 2-3 flip ----------------------------------------------------------------------
