@@ -444,6 +444,161 @@ TEST(Differential, NonFiniteThrows) {
   EXPECT_THROW(insphere(O.data(), X.data(), Y.data(), Z.data(), far.data()), std::domain_error);
 }
 
+// ---- Adversarial inputs: built to maximise the rounding error of the double evaluation.
+
+// The orient3d filter's stated bound, (7 + 128 eps) eps times the permanent, is reached
+// within a factor of 1.6: on these four points (found by a hill climb over their last
+// bits that maximised the error of the double determinant, every rounding of the
+// differences, products and sums pushing the same way) the double determinant is
+// 4.66 eps times the permanent, on the wrong side of zero. So any bound below that
+// certifies a wrong sign here: the 2D bound (3 + 32 eps) eps would. The filter as it is
+// sends the case to the exact path and returns the right sign.
+TEST(Adversarial, Orient3dFilterBoundIsReachedWithinAFactorOfOnePointSix) {
+  const P3 a{-0x1.000b0e33bcf7p+0, -0x1.0002f5bed075cp+0, -0x1.002929f629668p+0};
+  const P3 b{0x1.00287a8c09f38p+0, 0x1.002579c44c811p+0, 0x1.0005d2c758343p+0};
+  const P3 c{0x1.004083fe403a8p+0, -0x1.00353669b6e99p+0, -0x1.00262bccbeeddp+0};
+  const P3 d{0x1.553517ff4e559p+0, 0x1.24f577324b3d7p+0, 0x1.24db4bb425b35p+0};
+  namespace f = revmesh::pred::filtered;
+  // The filter's own expression (filter.hpp), evaluated here step by step.
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  const double wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
+  const double vxwy = vx * wy, wxvy = wx * vy, wxuy = wx * uy, uxwy = ux * wy;
+  const double uxvy = ux * vy, vxuy = vx * uy;
+  const double det = uz * (vxwy - wxvy) + vz * (wxuy - uxwy) + wz * (uxvy - vxuy);
+  const double permanent = (std::fabs(vxwy) + std::fabs(wxvy)) * std::fabs(uz) +
+                           (std::fabs(wxuy) + std::fabs(uxwy)) * std::fabs(vz) +
+                           (std::fabs(uxvy) + std::fabs(vxuy)) * std::fabs(wz);
+  const double underflow = f::kUnderflow * (1.0 + std::fabs(uz) + std::fabs(vz) + std::fabs(wz));
+  const int exact = ref_orient3d(a.data(), b.data(), c.data(), d.data());
+  ASSERT_EQ(exact, -1);
+  EXPECT_EQ(det, orient3d_double(a.data(), b.data(), c.data(), d.data()));
+  EXPECT_GT(det, 0.0) << "the double determinant has the wrong sign";
+  // |det| is 4.66 eps times the permanent: beyond the 2D bound, within 1.6 of the 3D one (7 / 4.66
+  // = 1.503).
+  EXPECT_GT(det, f::kOrient2dBound * permanent + underflow);
+  EXPECT_GT(det, f::kOrient3dBound * permanent / 1.6);
+  EXPECT_LT(det, f::kOrient3dBound * permanent + underflow);
+  RecordProperty("det_over_eps_permanent", std::to_string(det / (f::kEps * permanent)));
+  // The filter does not certify it; the predicate's answer is the exact one, in every
+  // order of the points.
+  EXPECT_EQ(f::orient3d(a.data(), b.data(), c.data(), d.data()), exact);
+  EXPECT_EQ(orient3d(a.data(), b.data(), c.data(), d.data()), exact);
+  std::array<const double*, 4> p = {a.data(), b.data(), c.data(), d.data()};
+  std::sort(p.begin(), p.end());
+  do {
+    EXPECT_EQ(orient3d(p[0], p[1], p[2], p[3]), ref_orient3d(p[0], p[1], p[2], p[3]));
+  } while (std::next_permutation(p.begin(), p.end()));
+}
+
+// Points a few ulps off an exact plane, the coordinates of mixed magnitudes (x up to
+// 2^40, y small, z = x + 2y - 7 exactly): d is a point of the plane moved by k ulps in z,
+// so the exact sign is that of k times the plane's orientation. The double evaluation
+// gets many of them wrong; the predicate none.
+TEST(Adversarial, PointsAFewUlpsOffAnExactPlaneAtMixedMagnitudes) {
+  std::mt19937_64 rng(14);
+  auto plane = [](double x, double y) { return P3{x, y, x + 2 * y - 7}; };
+  int wrong_double = 0, cases = 0;
+  for (int t = 0; t < 300; ++t) {
+    auto coord = [&](int bits) {
+      return std::ldexp(static_cast<double>(static_cast<int>(rng() % 2001) - 1000), bits);
+    };
+    const int big = static_cast<int>(rng() % 31);  // x in units of 2^0 .. 2^30
+    const P3 a = plane(coord(big), coord(-3)), b = plane(coord(big), coord(-3)),
+             c = plane(coord(big), coord(-3));
+    P3 d = plane(coord(big), coord(-3));
+    for (int k = -3; k <= 3; ++k) {
+      P3 e = d;
+      for (int s = 0; s < std::abs(k); ++s) e[2] = std::nextafter(e[2], k > 0 ? 1e300 : -1e300);
+      const int exact = ref_orient3d(a.data(), b.data(), c.data(), e.data());
+      if (k == 0) {
+        ASSERT_EQ(exact, 0);
+      }
+      ASSERT_EQ(orient3d(a.data(), b.data(), c.data(), e.data()), exact) << t << " " << k;
+      ASSERT_EQ(orient3d(b.data(), a.data(), c.data(), e.data()), -exact) << t << " " << k;
+      wrong_double += sign_of(orient3d_double(a.data(), b.data(), c.data(), e.data())) != exact;
+      ++cases;
+      // The same four points projected to 2D (x, z) and lifted for incircle / insphere
+      // stay near-degenerate too: all four kinds against GMP.
+      expect_all_agree({a, b, c, e, plane(coord(big), coord(-3))});
+      if (HasFatalFailure()) return;
+    }
+  }
+  RecordProperty("orient3d_double_wrong", wrong_double);
+  EXPECT_GT(wrong_double, cases / 20) << "the inputs are adversarial for doubles";
+}
+
+// Near-cocircular and near-cospherical: integer points of a circle / sphere, scaled by
+// powers of two from 2^-300 to 2^300 and shifted so that the differences round, the last
+// point moved by 1 to 3 ulps in one coordinate. incircle and insphere against GMP.
+TEST(Adversarial, NearCocircularAndCosphericalAtMixedMagnitudes) {
+  const std::vector<P3> circle = {{5, 0, 0}, {4, 3, 0}, {0, 5, 0}, {-3, -4, 0}};
+  const std::vector<P3> sphere = {{3, 0, 0}, {0, 3, 0}, {2, 2, 1}, {-1, -2, 2}, {2, -1, -2}};
+  int wrong_double = 0, cases = 0;
+  for (int scale : {-300, -40, 0, 40, 300})
+    for (double shift : {0.0, 1.0 / 3.0, 1e6, 0x1p30 + 0.25})
+      for (int coord = 0; coord < 3; ++coord)
+        for (int k : {-3, -1, 1, 3}) {
+          auto place = [&](const P3& p, bool nudge) {
+            P3 q;
+            for (int i = 0; i < 3; ++i) q[i] = std::ldexp(p[i] + shift, scale);
+            if (nudge)
+              for (int s = 0; s < std::abs(k); ++s)
+                q[coord] = std::nextafter(q[coord], k > 0 ? 1e308 : -1e308);
+            return q;
+          };
+          // (The shift is applied before scaling: the points stay exactly on a circle /
+          // sphere only if p + shift is exact, which 1/3 is not; GMP decides anyway.)
+          const P3 a = place(circle[0], false), b = place(circle[1], false),
+                   c = place(circle[2], false), d = place(circle[3], coord < 2);
+          const int in = ref_incircle(a.data(), b.data(), c.data(), d.data());
+          EXPECT_EQ(incircle(a.data(), b.data(), c.data(), d.data()), in);
+          const P3 e[5] = {place(sphere[0], false), place(sphere[1], false),
+                           place(sphere[2], false), place(sphere[3], false),
+                           place(sphere[4], true)};
+          const int want =
+              ref_insphere(e[0].data(), e[1].data(), e[2].data(), e[3].data(), e[4].data());
+          EXPECT_EQ(insphere(e[0].data(), e[1].data(), e[2].data(), e[3].data(), e[4].data()), want)
+              << scale << " " << shift << " " << coord << " " << k;
+          // The double evaluation of insphere's determinant (the filter's expression).
+          const double ae[3] = {e[0][0] - e[4][0], e[0][1] - e[4][1], e[0][2] - e[4][2]};
+          const double be[3] = {e[1][0] - e[4][0], e[1][1] - e[4][1], e[1][2] - e[4][2]};
+          const double ce[3] = {e[2][0] - e[4][0], e[2][1] - e[4][1], e[2][2] - e[4][2]};
+          const double de[3] = {e[3][0] - e[4][0], e[3][1] - e[4][1], e[3][2] - e[4][2]};
+          const double dbl = revmesh::pred::filtered::InsphereTerms::det(ae, be, ce, de);
+          wrong_double += -sign_of(dbl) != want;
+          ++cases;
+        }
+  RecordProperty("insphere_double_wrong", wrong_double);
+  EXPECT_GT(wrong_double, 0) << "the inputs are adversarial for doubles";
+  (void)cases;
+}
+
+// Shewchuk's and Kettner et al.'s classic: p = (0.5 + x u, 0.5 + y u) on a 256 x 256
+// grid of ulps (u = 2^-53), q = (12, 12), r = (24, 24). The double orientation draws a
+// jagged pattern of wrong signs around the line y = x; the predicate must match GMP on
+// every point. Also orient3d with the points lifted onto a plane z = x + y (exactly
+// coplanar with a fourth point there: 0 everywhere on the line, else the 2D sign).
+TEST(Adversarial, ShewchukClassicGrid) {
+  const double u = 0x1p-53;
+  const P3 q{12, 12, 24}, r{24, 24, 48}, s{0, 1, 1};
+  int wrong_double = 0;
+  for (int x = 0; x < 256; ++x)
+    for (int y = 0; y < 256; ++y) {
+      const P3 p{0.5 + x * u, 0.5 + y * u, 1};
+      const int want = ref_orient2d(p.data(), q.data(), r.data());
+      ASSERT_EQ(orient2d(p.data(), q.data(), r.data()), want) << x << " " << y;
+      wrong_double += sign_of(orient2d_double(p.data(), q.data(), r.data())) != want;
+      if ((x * 256 + y) % 17 == 0) {
+        ASSERT_EQ(orient3d(p.data(), q.data(), r.data(), s.data()),
+                  ref_orient3d(p.data(), q.data(), r.data(), s.data()))
+            << x << " " << y;
+      }
+    }
+  RecordProperty("orient2d_double_wrong", wrong_double);
+  EXPECT_GT(wrong_double, 1000);
+}
+
 // RapidCheck: the case kind and seed are generated, so shrinking finds small seeds.
 rc::Gen<std::array<P3, 5>> gen_case() {
   return rc::gen::map(rc::gen::pair(rc::gen::inRange(0, static_cast<int>(Kind::kCount)),
