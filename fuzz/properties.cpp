@@ -8,6 +8,7 @@
 #include <rapidcheck/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,8 @@
 #include "reference/io/io.hpp"
 #include "reference/mesh/footprint.hpp"
 #include "reference/remesh/remesher.hpp"
+#include "reference/replay/replay.hpp"
+#include "reference/replay/trace.hpp"
 #include "reference/run/run.hpp"
 
 using namespace revmesh;
@@ -120,6 +123,74 @@ const char* kind_name(int dim, int k) {
   return dim == 3 && k == 0 ? "edge_removal" : names[k];
 }
 
+// The trace of what a Remesher keeps, written as the run driver writes it
+// (reference/run/run.cpp): one line per piece of every kept operation, and a deform line
+// for each world motion.
+template <int D>
+struct TraceRecorder {
+  Mesh<D>& m;
+  std::string text;
+  typename Remesher<D>::Observer observer() {
+    return {[this](const char* op, std::size_t begin) {
+              return trace_line<D>(op, footprint_since(m, begin), m);
+            },
+            [this](const std::vector<std::string>& pieces) {
+              for (const auto& line : pieces) text += line + "\n";
+            }};
+  }
+  void deform_since(std::size_t begin) {
+    if (m.mark() > begin) text += trace_line<D>("deform", footprint_since(m, begin), m) + "\n";
+  }
+};
+
+// "" if a and b have the same alive vertices at the same positions (bit for bit) and the
+// same elements (as vertex arrays), else the first difference. Replay may number element
+// slots differently; vertex ids are the trace's.
+template <int D>
+std::string same_vertices_and_elements(const Mesh<D>& a, const Mesh<D>& b) {
+  for (VId v = 0; v < std::max(a.vertex_slots(), b.vertex_slots()); ++v) {
+    if (a.vertex_alive(v) != b.vertex_alive(v)) return "vertex " + std::to_string(v) + " alive";
+    if (a.vertex_alive(v) &&
+        (std::memcmp(a.world(v).data(), b.world(v).data(), sizeof(Point<D>)) ||
+         std::memcmp(a.material(v).data(), b.material(v).data(), sizeof(Point<D>))))
+      return "vertex " + std::to_string(v) + " position";
+  }
+  auto elements = [](const Mesh<D>& m) {
+    std::vector<Simplex<D>> out;
+    for (EId e = 0; e < m.element_slots(); ++e)
+      if (m.element_alive(e)) out.push_back(m.element(e));
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  return elements(a) == elements(b) ? "" : "elements";
+}
+
+// A property run's own trace replays (the oracle, which shares no code with the
+// remesher's operations): forward from the start to the mesh the run ended with, every
+// line valid, and backward to the start bit for bit.
+template <int D>
+void trace_replays(const Mesh<D>& start, const std::string& trace, const Mesh<D>& end) {
+  for (bool reverse : {false, true}) {
+    Mesh<D> m = start;
+    std::istringstream in(trace);
+    ReplayOptions opt;
+    opt.reverse = reverse;
+    const ReplayReport r = replay<D>(m, in, opt);
+    if (r.failure()) {
+      RC_LOG() << medit_text(start) << "\n" << trace;
+      const ReplayLine& f = *r.failure();
+      RC_FAIL("replay of the run's trace, line " + std::to_string(f.line) + " (" + f.op +
+              "): " + f.invariant + " " + f.kind + ": " + f.message);
+    }
+    if (reverse) {
+      RC_ASSERT(r.restored);
+      RC_ASSERT(m.first_difference(start) == std::string());
+    } else {
+      RC_ASSERT(same_vertices_and_elements(m, end) == std::string());
+    }
+  }
+}
+
 template <int D>
 Measure<D> random_measure() {
   MeasureConfig c;
@@ -151,7 +222,8 @@ void keep_invariants_and_undo() {
   cfg.control_mesh = *rc::gen::arbitrary<bool>();
   const Measure<D> q = random_measure<D>();
   cfg.threshold = random_threshold(q);
-  Remesher<D> r(m, q, cfg);
+  TraceRecorder<D> trace{m, {}};
+  Remesher<D> r(m, q, cfg, trace.observer());
   int kind = 0;
   Reason why = Reason::ok;
   try {
@@ -171,6 +243,9 @@ void keep_invariants_and_undo() {
   RC_ASSERT(count_world_nonpositive(m) <= inverted_before);
   RC_ASSERT(total_measure(m, Space::material) == total_measure(snapshot, Space::material));
   if (why != Reason::ok) RC_ASSERT(m.first_difference(snapshot) == std::string());
+  // With the control mesh every kept piece is valid in material space too, as replay
+  // requires (without it, material elements may invert: not a valid trace).
+  if (cfg.control_mesh) trace_replays(snapshot, trace.text, m);
   m.undo_to(0);
   RC_ASSERT(m.first_difference(snapshot) == std::string());
 }
@@ -195,10 +270,13 @@ void full_undo_restores_the_input() {
       q.is_energy() ? *rc::gen::element(8.0, 20.0, 45.0) : *rc::gen::element(0.2, 0.5, 0.7);
   cfg.iterations = *rc::gen::inRange(1, 4);
   cfg.check_rejection_memory = true;  // every remembered rejection is tried again
-  Remesher<D> r(m, q, cfg);
+  TraceRecorder<D> trace{m, {}};
+  Remesher<D> r(m, q, cfg, trace.observer());
   const int steps = *rc::gen::inRange(1, 6);
   for (int k = 0; k < steps; ++k) {
+    const std::size_t motion = m.mark();
     random_world_motion(m, *rc::gen::element(0.1, 0.3, 0.6));
+    trace.deform_since(motion);
     try {
       r.remesh_step();
     } catch (const InvariantViolation& v) {
@@ -210,6 +288,7 @@ void full_undo_restores_the_input() {
     RC_ASSERT(total_measure(m, Space::material) == total_measure(input, Space::material));
   }
   RC_TAG(D, steps, r.stats().applied() > 0 ? "operations kept" : "nothing kept");
+  trace_replays(input, trace.text, m);
   m.undo_to(0);
   const std::string diff = m.first_difference(input);
   if (!diff.empty()) RC_LOG() << medit_text(input);
