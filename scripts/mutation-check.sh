@@ -62,12 +62,12 @@ try() {  # try NAME [FILTER CASES] : run the properties on the mutated tree, the
   fi
   local failing=""
   if ! run_props "${2:-*}" "${3:-300}"; then
-    failing=$(grep -E '^\[  FAILED  \] [A-Za-z]+\.' "$work/last.log" | sed 's/\[  FAILED  \] //; s/ (.*//' | sort -u | tr '\n' ' ')
+    failing=$( (grep -E '^\[  FAILED  \] [A-Za-z]+\.' "$work/last.log" || true) | sed 's/\[  FAILED  \] //; s/ (.*//' | sort -u | tr '\n' ' ')
     [ -n "$failing" ] || failing="fuzz_properties (crashed) "
   fi
   rm -f "$work/last_unit.log"
   if [ -z "$failing" ] && [ -n "$unit" ] && ! run_unit "$unit"; then
-    failing=$(grep -E '^\[  FAILED  \] [A-Za-z0-9_]+\.' "$work/last_unit.log" | sed 's/\[  FAILED  \] //; s/ (.*//' | sort -u | sed "s/^/$unit:/" | tr '\n' ' ')
+    failing=$( (grep -E '^\[  FAILED  \] [A-Za-z0-9_]+\.' "$work/last_unit.log" || true) | sed 's/\[  FAILED  \] //; s/ (.*//' | sort -u | sed "s/^/$unit:/" | tr '\n' ' ')
     [ -n "$failing" ] || failing="$unit (failed or crashed) "
   fi
   if grep -q "BUILD FAILED" "$work/last.log" "$work/last_unit.log" 2>/dev/null; then

@@ -399,6 +399,39 @@ TEST(Insertion3D, FillsAStarFromItsChebyshevCentre) {
   EXPECT_GT(kept, 0);
 }
 
+// A vertex of degree four (a tet split into four at a point near one face) is swallowed
+// by the insertion into its worst tet: the star grows over all four (their union, the big
+// tet, is convex), so the vertex ends up in no element and must be removed (docs/
+// decisions.md, "Vertices left in no element die"); the checker (full mode, inside the
+// operation) would report it otherwise (vertex_in_no_element).
+TEST(Insertion3D, AVertexTheCavitySwallowsIsRemoved) {
+  int swallowed = 0;
+  for (const Point<3>& v : {Point<3>{0.3, 0.3, 0.02}, Point<3>{0.2, 0.25, 0.05},
+                            Point<3>{0.45, 0.1, 0.3}, Point<3>{0.25, 0.25, 0.25}}) {
+    auto m = fixtures::make<3>({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, v},
+                               {{4, 1, 2, 3}, {0, 4, 2, 3}, {0, 1, 4, 3}, {0, 1, 2, 4}});
+    ASSERT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+    const auto snapshot = m;
+    const Measure<3> q;
+    EId bad = 0;
+    for (EId e = 0; e < m.element_slots(); ++e)
+      if (q.goodness(m, e) < q.goodness(m, bad)) bad = e;
+    Remesher<3> r(m, q, config_full());
+    const Reason why = r.insert_vertex(bad);
+    if (why != Reason::ok) {
+      EXPECT_EQ(m.first_difference(snapshot), "");
+      continue;
+    }
+    EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+    for (VId w = 0; w < m.vertex_slots(); ++w)
+      EXPECT_TRUE(!m.vertex_alive(w) || !m.incident(w).empty()) << "vertex " << w;
+    if (!m.vertex_alive(4) || m.world(4) != v) ++swallowed;
+    m.undo_to(0);
+    EXPECT_EQ(m.first_difference(snapshot), "");
+  }
+  EXPECT_GT(swallowed, 0);
+}
+
 TEST(Insertion3D, AGalaxyOfTwoStarsIsOneOperationTracedInPieces) {
   // A 7x3x3 grid with two interior vertices displaced, three or more cells apart: the
   // worst tet next to each seeds a star. When both are filled in one operation, each cone
