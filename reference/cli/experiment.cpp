@@ -24,8 +24,8 @@
 // matplotlib is there, draws the PNG figures. The binary finds them relative to itself, in
 // ../share/revmesh/scripts (where `cmake --install` puts them, and where the build copies
 // them next to the build tree's binary), so an installed revmesh needs no source tree;
-// REVMESH_SCRIPTS overrides. With --plan the runs are printed as `revmesh run` commands instead, one
-// a line, to run anywhere (GNU parallel, a Slurm job array: scripts/slurm-plan.sh);
+// REVMESH_SCRIPTS overrides. With --plan the runs are printed as `revmesh run` commands instead,
+// one a line, to run anywhere (GNU parallel, a Slurm job array: scripts/slurm-plan.sh);
 // --collect then draws the figures from their outputs.
 #include <cstdlib>
 #include <filesystem>

@@ -13,9 +13,9 @@
 ///   bend a:     the long axis is bent, length kept, into a circular arc of t a degrees
 ///               in the plane of the long axis and the next-longest side.
 ///   keyframes:FILE  piecewise-linear interpolation between world-position frames of the
-///               input's vertices (format in docs/manual/contract.md, "Deformations"). Vertices that
-///               remeshing creates follow the frames of the input triangle/tet that
-///               contains them in material space.
+///               input's vertices (format in docs/manual/contract.md, "Deformations"). Vertices
+///               that remeshing creates follow the frames of the input triangle/tet that contains
+///               them in material space.
 #pragma once
 
 #include <array>
