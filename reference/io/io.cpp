@@ -337,7 +337,7 @@ std::string format_double(double x) {
 
 void write_file_atomic(const std::string& path, const std::string& content) {
   detail::AtomicFile f(path);
-  f.buf = content;
+  f.write(content.data(), content.size());  // no copy of a large content (a trace)
   f.commit();
 }
 
@@ -366,10 +366,18 @@ void AtomicFile::fail(const char* what, int err) {
 }
 
 void AtomicFile::drain() {
-  const char* p = buf.data();
-  std::size_t left = buf.size();
+  put(buf.data(), buf.size());
+  buf.clear();  // keeps its capacity for the next piece
+}
+
+void AtomicFile::write(const char* p, std::size_t n) {
+  drain();
+  put(p, n);
+}
+
+void AtomicFile::put(const char* p, std::size_t left) {
   while (left > 0) {
-    ssize_t n = ::write(fd_, p, left);
+    const ssize_t n = ::write(fd_, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
       fail("write", errno);
@@ -377,7 +385,6 @@ void AtomicFile::drain() {
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  buf.clear();
 }
 
 void AtomicFile::commit() {

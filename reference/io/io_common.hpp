@@ -133,9 +133,12 @@ class AtomicFile : public TextSink {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   void drain() override;
+  /// Writes n bytes straight to the file (what is in `buf` first).
+  void write(const char* p, std::size_t n);
   void commit();
 
  private:
+  void put(const char* p, std::size_t n);  // to the file, all of it
   [[noreturn]] void fail(const char* what, int err);
   std::string path_, tmp_;
   int fd_ = -1;
