@@ -51,35 +51,17 @@ int count_world_nonpositive(const Mesh<D>& m) {
   return n;
 }
 
-// One random operation at a random place. Returns its reason. Kinds: 0 flip (2D) /
-// edge removal (3D), 1 contraction (interior or boundary), 2 insertion, 3 smoothing,
-// 4 boundary smoothing; 3D only: 5 2-3 flip, 6 face removal (the better of a 2-3 flip and
-// a multi-face removal), 7 2-2 flip, 8 edge split.
+// Operation kinds: 0 flip (2D) / edge removal (3D), 1 contraction (interior or boundary),
+// 2 insertion, 3 smoothing, 4 boundary smoothing; 3D only: 5 2-3 flip, 6 face removal (the
+// better of a 2-3 flip and a multi-face removal), 7 2-2 flip, 8 edge split.
+
+// Operation `kind` at a random element of `pool` and a random vertex / edge / face of it.
 template <int D>
-Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind) {
-  // gen::inRange scales its range with RapidCheck's size, which would make the later
-  // kinds rare; at the nominal size every kind is equally likely.
-  kind = *rc::gen::resize(rc::kNominalSize, rc::gen::inRange(0, D == 2 ? 5 : 9));
-  std::vector<EId> alive;
-  for (EId e = 0; e < m.element_slots(); ++e)
-    if (m.element_alive(e)) alive.push_back(e);
-  // Half of the time the worst element (where the passes would act), else any; for the
-  // boundary kinds, an element on the boundary.
-  const bool boundary_kind = kind == 4 || kind == 7;
-  std::vector<EId> pool;
-  for (EId f : alive) {
-    bool on_boundary = false;
-    for (VId v : m.element(f)) on_boundary = on_boundary || m.is_boundary_vertex(v);
-    if (!boundary_kind || on_boundary) pool.push_back(f);
-  }
-  if (pool.empty()) pool = alive;
-  EId e = pool[*rc::gen::inRange<std::size_t>(0, pool.size())];
-  if (*rc::gen::arbitrary<bool>())
-    for (EId f : pool)
-      if (r.measure().goodness(m, f) < r.measure().goodness(m, e)) e = f;
+Reason operation_at(Remesher<D>& r, const Mesh<D>& m, int kind, const std::vector<EId>& pool) {
+  const EId e = pool[pick<std::size_t>(0, pool.size())];
   const auto s = m.element(e);
-  int i = *rc::gen::inRange(0, D + 1);
-  int j = (i + 1 + *rc::gen::inRange(0, D)) % (D + 1);
+  int i = pick(0, D + 1);
+  int j = (i + 1 + pick(0, D)) % (D + 1);
   if (kind == 3 || kind == 4)  // (boundary) smoothing: prefer an interior / boundary vertex
     for (int k = 0; k <= D; ++k)
       if (m.is_boundary_vertex(s[(i + k) % (D + 1)]) == (kind == 4)) {
@@ -114,6 +96,54 @@ Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind) {
       }
       return Reason::ok;
   }
+}
+
+// One random operation at a random place; returns its reason and sets `kind`.
+//
+// The kind is drawn by weight, more often for the kinds that are refused most (the 2-3 and
+// 2-2 flips, edge removal, the boundary kinds). Half of the time the operation is tried
+// at up to 16 places until one is kept, so that even the rarest kind is kept often
+// enough to be tested; each refusal on the way must leave the mesh bit-identical to
+// `snapshot`. docs/testing.md has the resulting counts. Every pick is independent of
+// RapidCheck's size (pick(), gen::weightedElement).
+template <int D>
+Reason random_operation(Remesher<D>& r, const Mesh<D>& m, int& kind, const Mesh<D>& snapshot) {
+  if constexpr (D == 2)
+    kind = *rc::gen::weightedElement<int>({{2, 0}, {2, 1}, {1, 2}, {1, 3}, {2, 4}});
+  else
+    kind = *rc::gen::weightedElement<int>(
+        {{3, 0}, {2, 1}, {1, 2}, {1, 3}, {2, 4}, {4, 5}, {2, 6}, {3, 7}, {1, 8}});
+  std::vector<EId> alive;
+  for (EId e = 0; e < m.element_slots(); ++e)
+    if (m.element_alive(e)) alive.push_back(e);
+  // The place: for the boundary kinds an element on the boundary. A third of the time
+  // any element, a third the worst one (where the passes act first), a third one of the
+  // eight worst (where they act next).
+  const bool boundary_kind = kind == 4 || kind == 7;
+  std::vector<EId> pool;
+  for (EId f : alive) {
+    bool on_boundary = false;
+    for (VId v : m.element(f)) on_boundary = on_boundary || m.is_boundary_vertex(v);
+    if (!boundary_kind || on_boundary) pool.push_back(f);
+  }
+  if (pool.empty()) pool = alive;
+  const int where = pick(0, 3);
+  if (where > 0) {
+    std::vector<std::pair<double, EId>> ranked;
+    for (EId f : pool) ranked.push_back({r.measure().goodness(m, f), f});
+    const std::size_t keep = std::min<std::size_t>(where == 1 ? 1 : 8, ranked.size());
+    std::partial_sort(ranked.begin(), ranked.begin() + keep, ranked.end());
+    pool.clear();
+    for (std::size_t k = 0; k < keep; ++k) pool.push_back(ranked[k].second);
+  }
+  const int tries = *rc::gen::element(1, 16);
+  Reason why = Reason::ok;
+  for (int t = 0; t < tries; ++t) {
+    why = operation_at(r, m, kind, pool);
+    if (why == Reason::ok) break;
+    RC_ASSERT(m.first_difference(snapshot) == std::string());
+  }
+  return why;
 }
 
 const char* kind_name(int dim, int k) {
@@ -209,7 +239,8 @@ double random_threshold(const Measure<D>& q) {
 // checker in full mode runs inside attempt()), and its undo restores the snapshot.
 template <int D>
 void keep_invariants_and_undo() {
-  Mesh<D> m = random_mesh<D>(5);
+  // Two cases in five on a generated mesh of up to about 10 cells a side.
+  Mesh<D> m = random_mesh<D>(5, D == 2 ? 256 : 1024, 2);
   RC_ASSERT(check_mesh(m).ok());
   random_world_motion(m, *rc::gen::element(0.0, 0.2, 0.5));
   m.clear_journal();
@@ -227,7 +258,7 @@ void keep_invariants_and_undo() {
   int kind = 0;
   Reason why = Reason::ok;
   try {
-    why = random_operation(r, m, kind);
+    why = random_operation(r, m, kind, snapshot);
   } catch (const InvariantViolation& v) {
     RC_LOG() << medit_text(snapshot);
     RC_FAIL(std::string(kind_name(D, kind)) + ": " + v.what());
@@ -261,18 +292,18 @@ RC_GTEST_PROP(Operations, KeepInvariantsAndUndoToSnapshot, ()) {
 
 template <int D>
 void full_undo_restores_the_input() {
-  Mesh<D> m = random_mesh<D>(D == 2 ? 4 : 3);
+  Mesh<D> m = random_mesh<D>(D == 2 ? 4 : 3, D == 2 ? 128 : 64);
   const Mesh<D> input = m;
   RemeshConfig cfg;
   cfg.verify = *rc::gen::element(VerifyMode::off, VerifyMode::local);
   const Measure<D> q = random_measure<D>();
   cfg.threshold =
       q.is_energy() ? *rc::gen::element(8.0, 20.0, 45.0) : *rc::gen::element(0.2, 0.5, 0.7);
-  cfg.iterations = *rc::gen::inRange(1, 4);
+  cfg.iterations = pick(1, 4);
   cfg.check_rejection_memory = true;  // every remembered rejection is tried again
   TraceRecorder<D> trace{m, {}};
   Remesher<D> r(m, q, cfg, trace.observer());
-  const int steps = *rc::gen::inRange(1, 6);
+  const int steps = pick(1, 6);
   for (int k = 0; k < steps; ++k) {
     const std::size_t motion = m.mark();
     random_world_motion(m, *rc::gen::element(0.1, 0.3, 0.6));
@@ -306,7 +337,7 @@ RC_GTEST_PROP(Runs, FullUndoRestoresTheInput, ()) {
 
 template <int D>
 void improve_their_region() {
-  Mesh<D> m = random_mesh<D>(D == 2 ? 4 : 3);
+  Mesh<D> m = random_mesh<D>(D == 2 ? 4 : 3, D == 2 ? 128 : 64);
   random_world_motion(m, *rc::gen::element(0.2, 0.5));
   m.clear_journal();
   const Measure<D> q = random_measure<D>();
@@ -370,8 +401,8 @@ RC_GTEST_PROP(Checker, ReportsEachMutation, ()) {
     RC_ASSERT(check_mesh(m).ok());
     std::vector<EId> alive;
     for (EId e = 0; e < m.element_slots(); ++e) alive.push_back(e);
-    const EId e = alive[*rc::gen::inRange<std::size_t>(0, alive.size())];
-    const int mutation = *rc::gen::inRange(0, 4);
+    const EId e = alive[pick<std::size_t>(0, alive.size())];
+    const int mutation = pick(0, 4);
     static const char* names[] = {"flip one element", "duplicate one element",
                                   "move a vertex beyond the mesh", "glue at a ridge"};
     RC_TAG(D, names[mutation]);
@@ -396,7 +427,7 @@ RC_GTEST_PROP(Checker, ReportsEachMutation, ()) {
       for (VId w = 0; w < m.vertex_slots(); ++w)
         if (!m.is_boundary_vertex(w)) interior.push_back(w);
       RC_PRE(!interior.empty());
-      const VId v = interior[*rc::gen::inRange<std::size_t>(0, interior.size())];
+      const VId v = interior[pick<std::size_t>(0, interior.size())];
       // Beyond the whole mesh: its link no longer winds around it.
       double extent = 0;
       for (VId w = 0; w < m.vertex_slots(); ++w) extent = std::max(extent, std::abs(m.world(w)[0]));
@@ -436,9 +467,9 @@ RC_GTEST_PROP(Checker, ReportsEachMutation, ()) {
     }
   };
   if (three_d)
-    run(random_mesh<3>(2));
+    run(random_mesh<3>(2, 64));
   else
-    run(random_mesh<2>(4));
+    run(random_mesh<2>(4, 128));
 }
 
 // Determinism: the same input, flags and seed give byte-identical outputs.
@@ -447,7 +478,7 @@ RC_GTEST_PROP(Runs, SameSeedSameBytes, ()) {
   o.mesh = "builtin:rect";
   o.deform = *rc::gen::element<std::string>("stretch", "compress", "bend");
   o.amount = o.deform == "stretch" ? 1.4 : o.deform == "compress" ? 0.7 : 45.0;
-  o.steps = *rc::gen::inRange(2, 12);
+  o.steps = pick(2, 12);
   o.move = *rc::gen::element<std::string>("all", "boundary");
   o.threshold = *rc::gen::element(0.4, 0.6);
   o.frames = "none";
@@ -485,8 +516,8 @@ RC_GTEST_PROP(Runs, UndoToStepKGivesTheFrameOfStepK, ()) {
              : o.deform == "compress" ? 0.7
              : o.deform == "twist"    ? 180.0
                                       : 60.0;
-  o.steps = *rc::gen::inRange(1, 16);
-  o.undo_to = *rc::gen::inRange(0, o.steps + 1);
+  o.steps = pick(1, 16);
+  o.undo_to = pick(0, o.steps + 1);
   o.move = *rc::gen::element<std::string>("all", "boundary");
   o.threshold = three ? *rc::gen::element(20.0, 45.0) : *rc::gen::element(0.4, 0.6);
   o.frames = "all";
@@ -545,16 +576,16 @@ std::array<double, N> adversarial_point(int style, const std::array<double, N>& 
   for (int k = 0; k < N; ++k) {
     switch (style) {
       case 0:
-        p[k] = *rc::gen::inRange(-3, 4);
+        p[k] = pick(-3, 4);
         break;
       case 1:
-        p[k] = base[k] + std::ldexp(static_cast<double>(*rc::gen::inRange(-4, 5)), -52);
+        p[k] = base[k] + std::ldexp(static_cast<double>(pick(-4, 5)), -52);
         break;
       case 2:
-        p[k] = std::ldexp(*rc::gen::inRange(-1000, 1001) / 7.0, *rc::gen::element(-200, 0, 200));
+        p[k] = std::ldexp(pick(-1000, 1001) / 7.0, *rc::gen::element(-200, 0, 200));
         break;
       default:
-        p[k] = *rc::gen::inRange(-1000000, 1000001) / 1048576.0;
+        p[k] = pick(-1000000, 1000001) / 1048576.0;
         break;
     }
   }
@@ -563,16 +594,16 @@ std::array<double, N> adversarial_point(int style, const std::array<double, N>& 
 
 template <int N>
 void check_orientation_against_rationals() {
-  const int style = *rc::gen::inRange(0, 4);
+  const int style = pick(0, 4);
   std::array<double, N> base;
-  for (int k = 0; k < N; ++k) base[k] = *rc::gen::inRange(-8, 9) * 0.125 + 0.5;
+  for (int k = 0; k < N; ++k) base[k] = pick(-8, 9) * 0.125 + 0.5;
   std::array<std::array<double, N>, N + 1> p;
   for (auto& q : p) q = adversarial_point<N>(style, base);
   // Tiny perturbations only matter near a degenerate configuration: put the last point
   // on the line / plane through the others, then perturb it.
   if (style == 1 && *rc::gen::arbitrary<bool>()) {
     for (int k = 0; k < N; ++k) p[N][k] = 2 * p[1][k] - p[0][k];
-    p[N][0] += std::ldexp(static_cast<double>(*rc::gen::inRange(-2, 3)), -52);
+    p[N][0] += std::ldexp(static_cast<double>(pick(-2, 3)), -52);
   }
   const double* ptr[N + 1];
   for (int i = 0; i <= N; ++i) ptr[i] = p[i].data();
