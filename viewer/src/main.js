@@ -5,9 +5,12 @@
 // shows the mesh after line k in world and material space side by side; stepping moves
 // k. Nothing the page says about validity or quality is computed here.
 import { WebGLRenderer } from 'three';
-import { Model } from './model.js';
+import { Dirty, Model } from './model.js';
 import { Panel } from './panel.js';
 import { ColorScale, drawLegend } from './colors.js';
+
+// A line that moves more vertices than this does not mark them with dots.
+const MAX_MOVED_DOTS = 1000;
 
 const t0 = performance.now();
 const $ = (id) => document.getElementById(id);
@@ -70,7 +73,7 @@ class Viewer {
 
   // ---- navigation ---------------------------------------------------------------------
   seek(position) {
-    const dirty = new Set();
+    const dirty = new Dirty(this.model.elementSlots());
     this.model.seek(position, dirty);
     for (const p of this.panels) p.refresh(dirty, this.scale);
     this.update();
@@ -193,8 +196,11 @@ class Viewer {
     h.removedPoints = { world: g.world, material: g.material };
     h.violation = (line.elements || []).filter((e) => this.model.elementAlive[e]);
     const D = this.model.D;
-    for (const list of [line.new_vertices, line.moved])
-      for (let j = 0; j < list.length; j += 1 + 2 * D) h.dots.push(list[j]);
+    // Moved vertices are marked unless there are thousands (a deformation line moves
+    // every driven vertex: the dots would cover the mesh, and drawing them doubled the
+    // time of the step); the text still gives their number.
+    const lists = line.moved.length / (1 + 2 * D) > MAX_MOVED_DOTS ? [line.new_vertices] : [line.new_vertices, line.moved];
+    for (const list of lists) for (let j = 0; j < list.length; j += 1 + 2 * D) h.dots.push(list[j]);
     h.badDots = (line.vertices || []).filter((v) => this.model.vertexAlive[v]);
     return h;
   }
@@ -299,7 +305,7 @@ class Viewer {
         ` · added ${st.added}` +
         (st.added ? ` (worst ${sc.format(after)})` : '') +
         (st.new_vertices ? ` · new vertices ${st.new_vertices}` : '') +
-        (st.moved ? ` · moved vertices ${st.moved}` : '') +
+        (st.moved ? ` · moved vertices ${st.moved}${st.moved > MAX_MOVED_DOTS ? ' (too many to mark)' : ''}` : '') +
         (line.elements && line.elements.length ? ` · elements named by the verdict: ${line.elements.join(' ')}` : '') +
         (line.vertices && line.vertices.length ? ` · vertices named: ${line.vertices.join(' ')}` : '');
     }

@@ -7,6 +7,54 @@
 // own mesh journal, every write records the value it overwrites, so a line is undone by
 // playing its records backwards and stepping back is exact.
 
+// The arrays a line writes, by number in a Record (the value arrays from VALUES on).
+const [WORLD, MATERIAL, VERTEX_ALIVE, ELEMENTS, ELEMENT_ALIVE, ADJACENCY, VALUES] = [0, 1, 2, 3, 4, 5, 6];
+
+// The writes of one line, in order: which array, which index, the value overwritten. In
+// typed arrays sized for the line, so that noting a write allocates nothing and no number
+// is boxed. (Every value written fits a double exactly: float32 positions and values,
+// int32 ids, uint8 flags.)
+class Record {
+  constructor(capacity) {
+    this.array = new Uint8Array(capacity);
+    this.index = new Int32Array(capacity);
+    this.old = new Float64Array(capacity);
+    this.n = 0;
+  }
+  note(array, index, old) {
+    const n = this.n++;
+    this.array[n] = array;
+    this.index[n] = index;
+    this.old[n] = old;
+  }
+}
+
+// A set of element slots, as forward() and backward() report them: a flag per slot and
+// the list in the order added (a JavaScript Set of tens of thousands of numbers cost
+// more than the whole rest of a deformation step). Iterable like a Set; `topology` says
+// whether the line changed which elements exist or which are neighbours.
+export class Dirty {
+  constructor(slots) {
+    this.flag = new Uint8Array(slots);
+    this.list = [];
+    this.topology = false;
+  }
+  add(e) {
+    if (this.flag[e]) return;
+    this.flag[e] = 1;
+    this.list.push(e);
+  }
+  has(e) {
+    return this.flag[e] === 1;
+  }
+  get size() {
+    return this.list.length;
+  }
+  [Symbol.iterator]() {
+    return this.list[Symbol.iterator]();
+  }
+}
+
 export class Model {
   constructor(data) {
     const D = data.dimension;
@@ -50,70 +98,95 @@ export class Model {
     return space === 'world' ? this.world : this.material;
   }
 
-  // Applies line number `position` (0-based index into lines). Returns the set of element
-  // slots whose drawing may have changed.
+  // Applies line number `position` (0-based index into lines). Adds the element slots
+  // whose drawing may have changed to `dirty` (a Dirty).
   forward(dirty) {
     const line = this.lines[this.position];
     if (changesTopology(line)) dirty.topology = true;
-    const { D, K } = this;
-    const rec = [];
-    const set = (array, i, v) => {
-      rec.push(array, i, array[i]);
-      array[i] = v;
-    };
+    const { D, K, world, material, vertexAlive, elements, elementAlive, adjacency, values } = this;
+    const M = values.length;
+    // Every write is noted with the value it overwrites; each site writes one array, so
+    // the engine keeps them all monomorphic (a deformation line writes some 80,000).
+    const rec = new Record(
+      line.removed.length +
+        line.added.length +
+        line.new_vertices.length +
+        line.moved.length +
+        line.died.length +
+        line.adjacency.length +
+        line.links.length / 3 +
+        line.values.length,
+    );
     // What the removed elements were, for their ghosts: vertices and positions as they
     // were before the line.
-    const ghost = { world: [], material: [], values: this.values.map(() => []) };
+    const ghost = { world: [], material: [], values: values.map(() => []) };
     for (const e of line.removed) {
       for (let i = 0; i < K; i++) {
-        const v = this.elements[e * K + i];
+        const v = elements[e * K + i];
         for (let c = 0; c < D; c++) {
-          ghost.world.push(this.world[v * D + c]);
-          ghost.material.push(this.material[v * D + c]);
+          ghost.world.push(world[v * D + c]);
+          ghost.material.push(material[v * D + c]);
         }
       }
-      this.values.forEach((a, k) => ghost.values[k].push(a[e]));
-      set(this.elementAlive, e, 0);
+      values.forEach((a, k) => ghost.values[k].push(a[e]));
+      rec.note(ELEMENT_ALIVE, e, elementAlive[e]);
+      elementAlive[e] = 0;
       dirty.add(e);
     }
     const added = line.added;
     for (let j = 0; j < added.length; j += K + 1) {
       const e = added[j];
-      for (let i = 0; i < K; i++) set(this.elements, e * K + i, added[j + 1 + i]);
-      set(this.elementAlive, e, 1);
+      for (let i = 0; i < K; i++) {
+        rec.note(ELEMENTS, e * K + i, elements[e * K + i]);
+        elements[e * K + i] = added[j + 1 + i];
+      }
+      rec.note(ELEMENT_ALIVE, e, elementAlive[e]);
+      elementAlive[e] = 1;
       dirty.add(e);
     }
     const place = (list) => {
       for (let j = 0; j < list.length; j += 1 + 2 * D) {
         const v = list[j];
         for (let c = 0; c < D; c++) {
-          set(this.world, v * D + c, list[j + 1 + c]);
-          set(this.material, v * D + c, list[j + 1 + D + c]);
+          const at = v * D + c;
+          rec.note(WORLD, at, world[at]);
+          world[at] = list[j + 1 + c];
+          rec.note(MATERIAL, at, material[at]);
+          material[at] = list[j + 1 + D + c];
         }
-        set(this.vertexAlive, v, 1);
+        rec.note(VERTEX_ALIVE, v, vertexAlive[v]);
+        vertexAlive[v] = 1;
       }
     };
     place(line.new_vertices);
     place(line.moved);
-    for (const v of line.died) set(this.vertexAlive, v, 0);
+    for (const v of line.died) {
+      rec.note(VERTEX_ALIVE, v, vertexAlive[v]);
+      vertexAlive[v] = 0;
+    }
     const adj = line.adjacency; // rows of the added elements
     for (let j = 0; j < adj.length; j += K + 1) {
       const e = adj[j];
-      for (let i = 0; i < K; i++) set(this.adjacency, e * K + i, adj[j + 1 + i]);
+      for (let i = 0; i < K; i++) {
+        rec.note(ADJACENCY, e * K + i, adjacency[e * K + i]);
+        adjacency[e * K + i] = adj[j + 1 + i];
+      }
       dirty.add(e);
     }
     const links = line.links; // single entries of other elements: slot, local index, neighbour
     for (let j = 0; j < links.length; j += 3) {
-      set(this.adjacency, links[j] * K + links[j + 1], links[j + 2]);
+      const at = links[j] * K + links[j + 1];
+      rec.note(ADJACENCY, at, adjacency[at]);
+      adjacency[at] = links[j + 2];
       dirty.add(links[j]);
     }
     const vals = line.values;
-    const M = this.values.length;
     for (let j = 0; j < vals.length; j += M + 1) {
       const e = vals[j];
       for (let k = 0; k < M; k++) {
         const x = vals[j + 1 + k];
-        set(this.values[k], e, x === null ? NaN : x);
+        rec.note(VALUES + k, e, values[k][e]);
+        values[k][e] = x === null ? NaN : x;
       }
       dirty.add(e);
     }
@@ -121,10 +194,36 @@ export class Model {
     this.position++;
   }
 
-  // Undoes the last applied line.
+  // Undoes the last applied line: its writes, last first.
   backward(dirty) {
     const { rec } = this.undo.pop();
-    for (let j = rec.length - 3; j >= 0; j -= 3) rec[j][rec[j + 1]] = rec[j + 2];
+    const { world, material, vertexAlive, elements, elementAlive, adjacency, values } = this;
+    for (let j = rec.n - 1; j >= 0; j--) {
+      const i = rec.index[j];
+      const old = rec.old[j];
+      switch (rec.array[j]) {
+        case WORLD:
+          world[i] = old;
+          break;
+        case MATERIAL:
+          material[i] = old;
+          break;
+        case VERTEX_ALIVE:
+          vertexAlive[i] = old;
+          break;
+        case ELEMENTS:
+          elements[i] = old;
+          break;
+        case ELEMENT_ALIVE:
+          elementAlive[i] = old;
+          break;
+        case ADJACENCY:
+          adjacency[i] = old;
+          break;
+        default:
+          values[rec.array[j] - VALUES][i] = old;
+      }
+    }
     this.position--;
     const line = this.lines[this.position];
     if (changesTopology(line)) dirty.topology = true;

@@ -414,7 +414,7 @@ export class Panel {
       scale.color(this.model.values[scale.index][e]),
     );
   }
-  // Redraws the elements in `dirty` (a Set of slots) and, in 3D, their neighbours, whose
+  // Redraws the elements in `dirty` (a Dirty: a set of slots) and, in 3D, their neighbours, whose
   // faces show or hide when an element appears, disappears or crosses the plane.
   refresh(dirty, scale) {
     const m = this.model;
