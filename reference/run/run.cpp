@@ -439,7 +439,8 @@ RunOutcome Driver<D>::run() {
     out.exit_code = kExitInvalid;
     return out;
   }
-  std::filesystem::create_directories(o_.out + "/frames");
+  // (No frames/ and no run.pvd when no frame is wanted.)
+  std::filesystem::create_directories(o_.frames == "none" ? o_.out : o_.out + "/frames");
   // The trace starts with the header that names its start mesh (docs/trace-format.md):
   // the input, before any refinement (refinements are traced like any operation).
   if (!o_.trace.empty()) trace_ << trace_header(trace_start(m_)) << "\n";
@@ -623,7 +624,8 @@ void Driver<D>::write_outputs(const RunOutcome& out, double wall, const char* st
     pvd << "    <DataSet timestep=\"" << k << "\" part=\"0\" file=\"" << name << "\"/>\n";
   pvd << "  </Collection>\n</VTKFile>\n";
   // A ParaView collection of .vtu frames (other formats have none).
-  if (o_.format == "vtu") io::write_file_atomic(o_.out + "/run.pvd", pvd.str());
+  if (o_.format == "vtu" && o_.frames != "none")
+    io::write_file_atomic(o_.out + "/run.pvd", pvd.str());
   write_summary(out, wall, status);
 }
 

@@ -119,6 +119,9 @@ TEST(RunEndToEnd3D, BarVerifyFullUndoRestores) {
     EXPECT_EQ(r.steps_with_inverted, 0) << deform;
     EXPECT_NE(slurp(dir / "out" / "summary.json").find("\"input\": \"builtin:bar\""),
               std::string::npos);
+    // --frames none: no frames directory and no ParaView collection of no frames.
+    EXPECT_FALSE(fs::exists(dir / "out" / "frames")) << deform;
+    EXPECT_FALSE(fs::exists(dir / "out" / "run.pvd")) << deform;
     int operations = 0;
     std::istringstream trace(slurp(o.trace));
     for (std::string line; std::getline(trace, line);)
