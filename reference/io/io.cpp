@@ -384,7 +384,19 @@ void AtomicFile::put(const char* p, std::size_t left) {
     }
     p += n;
     left -= static_cast<std::size_t>(n);
+    written_ += static_cast<std::uint64_t>(n);
   }
+}
+
+void AtomicFile::truncate(std::uint64_t n) {
+  if (n >= written_) {
+    buf.resize(static_cast<std::size_t>(n - written_));
+    return;
+  }
+  buf.clear();
+  if (::ftruncate(fd_, static_cast<off_t>(n)) != 0) fail("truncate", errno);
+  if (::lseek(fd_, static_cast<off_t>(n), SEEK_SET) < 0) fail("seek", errno);
+  written_ = n;
 }
 
 void AtomicFile::commit() {

@@ -135,6 +135,10 @@ class AtomicFile : public TextSink {
   void drain() override;
   /// Writes n bytes straight to the file (what is in `buf` first).
   void write(const char* p, std::size_t n);
+  /// The bytes written so far, `buf` included.
+  std::uint64_t size() const { return written_ + buf.size(); }
+  /// Drops everything after the first n bytes (n <= size()).
+  void truncate(std::uint64_t n);
   void commit();
 
  private:
@@ -142,6 +146,7 @@ class AtomicFile : public TextSink {
   [[noreturn]] void fail(const char* what, int err);
   std::string path_, tmp_;
   int fd_ = -1;
+  std::uint64_t written_ = 0;  // bytes in the file
 };
 
 // Format back ends: parse a whole-file buffer / produce the whole file content.

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "reference/generate/generate.hpp"
 #include "reference/io/convert.hpp"
 #include "reference/io/io.hpp"
+#include "reference/io/io_common.hpp"  // AtomicFile: the trace, written as it grows
 #include "reference/mesh/footprint.hpp"
 #include "reference/remesh/remesher.hpp"
 #include "reference/replay/trace.hpp"
@@ -158,8 +160,13 @@ class Driver {
               return trace_line<D>(op, footprint_since(m_, begin), m_);
             },
             [this](const std::vector<std::string>& pieces) {
-              for (const auto& line : pieces) trace_ << line << "\n";
+              for (const auto& line : pieces) trace(line);
             }};
+  }
+  void trace(const std::string& line) {
+    trace_->buf += line;
+    trace_->buf += '\n';
+    trace_->maybe_drain();
   }
   // What one step (or piece of a step) came to.
   struct StepEnd {
@@ -190,7 +197,9 @@ class Driver {
   Remesher<D> remesher_;
   Deformation<D> phi_;
   pred::ExactMeasure material_measure_;
-  std::ostringstream trace_;
+  // The trace, written to its file as it grows (a temporary one, renamed into place at the
+  // end: an interrupted or failed run leaves no half-written trace); null without --trace.
+  std::unique_ptr<io::detail::AtomicFile> trace_;
   std::ofstream stats_;  // out/stats.csv, appended and flushed after every step
   std::vector<std::pair<int, std::string>> frames_;
   QualitySummary initial_, final_;
@@ -217,7 +226,7 @@ void Driver<D>::deform_to(double t) {
     if (w != m_.world(v)) m_.set_world(v, w);
   }
   if (!o_.trace.empty() && m_.mark() > begin)
-    trace_ << trace_line<D>("deform", footprint_since(m_, begin), m_) << "\n";
+    trace(trace_line<D>("deform", footprint_since(m_, begin), m_));
 }
 
 // One pass over the elements: the step's quality figures and its bad elements.
@@ -359,7 +368,7 @@ bool Driver<D>::advance(int k, double t, StepEnd& end) {
 template <int D>
 bool Driver<D>::step_piece(int k, double t0, double t1, int split, StepEnd& end) {
   const std::size_t mark = m_.mark();
-  const std::streamoff trace_before = trace_.tellp();
+  const std::uint64_t trace_before = trace_ ? trace_->size() : 0;
   const RemeshStats stats_before = remesher_.stats();
   StepEnd piece;
   if (!advance(k, t1, piece)) return false;
@@ -368,12 +377,7 @@ bool Driver<D>::step_piece(int k, double t0, double t1, int split, StepEnd& end)
       remesher_.is_bad_goodness(measure_.goodness_of(piece.remeshed.worst)) && o_.substep_above;
   if ((!piece.injective || above) && 2 * split <= o_.max_substeps) {
     m_.undo_to(mark);
-    if (!o_.trace.empty()) {  // drop the piece's trace lines (rare: copying is fine)
-      std::string kept = trace_.str();
-      kept.resize(static_cast<std::size_t>(trace_before));
-      trace_.str(kept);
-      trace_.seekp(0, std::ios::end);
-    }
+    if (trace_) trace_->truncate(trace_before);  // drop the piece's trace lines
     remesher_.restore_stats(stats_before);
     time_ = t0;
     const double mid = t0 + (t1 - t0) / 2;
@@ -439,11 +443,15 @@ RunOutcome Driver<D>::run() {
     out.exit_code = kExitInvalid;
     return out;
   }
+  // The trace starts with the header that names its start mesh (docs/trace-format.md):
+  // the input, before any refinement (refinements are traced like any operation). Opened
+  // first, so that an unwritable trace path fails before anything is written.
+  if (!o_.trace.empty()) {
+    trace_ = std::make_unique<io::detail::AtomicFile>(o_.trace);
+    trace(trace_header(trace_start(m_)));
+  }
   // (No frames/ and no run.pvd when no frame is wanted.)
   std::filesystem::create_directories(o_.frames == "none" ? o_.out : o_.out + "/frames");
-  // The trace starts with the header that names its start mesh (docs/trace-format.md):
-  // the input, before any refinement (refinements are traced like any operation).
-  if (!o_.trace.empty()) trace_ << trace_header(trace_start(m_)) << "\n";
   if (o_.refine_boundary) {
     if constexpr (D == 3) {
       // The boundary refinement pass (thesis fig. 5.5c), journaled like any operation.
@@ -615,7 +623,7 @@ void Driver<D>::progress(int k, const QualitySummary& st, double elapsed) const 
 template <int D>
 void Driver<D>::write_outputs(const RunOutcome& out, double wall, const char* status) {
   stats_.close();
-  if (!o_.trace.empty()) io::write_file_atomic(o_.trace, trace_.str());
+  if (trace_) trace_->commit();
   // ParaView time series.
   std::ostringstream pvd;
   pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"

@@ -892,6 +892,43 @@ TEST(Write, StreamedVtuReadsBackBitForBit) {
   EXPECT_EQ(dir.entries(), before + 1);  // the directory, no temporary file
 }
 
+// A file that grows as it is written (a run's trace): truncate() drops a tail whether it
+// is still in the buffer or already in the file, and writing goes on from there; nothing
+// is under the path until commit(), and nothing at all if the file is dropped.
+TEST(Write, AtomicFileTruncatesInBufferAndInFile) {
+  TmpDir dir;
+  const std::string path = dir.file("grow.txt");
+  std::string expect;
+  {
+    detail::AtomicFile f(path);
+    auto add = [&](char c, std::size_t n) {
+      f.buf.append(n, c);
+      expect.append(n, c);
+      f.maybe_drain();
+    };
+    add('a', 3 * detail::TextSink::kChunk / 2);  // drained: in the file
+    const std::uint64_t mark = f.size();
+    add('b', 100);  // in the buffer
+    f.truncate(mark + 40);
+    expect.resize(mark + 40);
+    EXPECT_EQ(f.size(), mark + 40);
+    f.truncate(mark / 2);  // into what the file holds
+    expect.resize(mark / 2);
+    EXPECT_EQ(f.size(), mark / 2);
+    add('c', 2 * detail::TextSink::kChunk);
+    EXPECT_FALSE(fs::exists(path));
+    f.commit();
+  }
+  EXPECT_EQ(slurp(path), expect);
+  EXPECT_EQ(dir.entries(), 1u);
+  {
+    detail::AtomicFile dropped(dir.file("dropped.txt"));
+    dropped.buf.append(2 * detail::TextSink::kChunk, 'x');
+    dropped.drain();
+  }
+  EXPECT_EQ(dir.entries(), 1u);  // no temporary file left
+}
+
 TEST(Write, TwoDimensionalVtuHasZeroZ) {
   TmpDir dir;
   RawMesh m = tricky(2);

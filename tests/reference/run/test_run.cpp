@@ -11,6 +11,7 @@
 #include "reference/generate/generate.hpp"
 #include "reference/io/convert.hpp"
 #include "reference/io/io.hpp"
+#include "reference/replay/replay.hpp"
 #include "reference/run/run.hpp"
 
 using namespace revmesh;
@@ -297,6 +298,11 @@ TEST(RunEndToEnd, BadUsageIsExitTwoWithoutOutput) {
   o.mesh = "/nonexistent.msh";
   EXPECT_EQ(cmd_run(o), 2);
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "stats.csv"));
+  // An unwritable trace fails before anything is written: not even the output directory.
+  o.mesh.clear();
+  o.trace = "/nonexistent/dir/trace.jsonl";
+  EXPECT_EQ(cmd_run(o), 2);
+  EXPECT_FALSE(fs::exists(o.out));
 }
 
 // Step recovery: the built-in bar twisted 180° in 90 steps has a step that ends with an
@@ -327,6 +333,14 @@ TEST(RunEndToEnd3D, StepRecoveryRedoesAFailingStepInHalves) {
     EXPECT_EQ(r.steps_with_inverted, 0);
     EXPECT_GE(r.steps_recovered, 1);
     EXPECT_NE(summary.find("\"status\": \"done\""), std::string::npos) << summary;
+    // The redone pieces' trace lines were dropped from the trace file as it was written:
+    // what is left replays, forwards and back to the bar.
+    ReplayOptions ro;
+    ro.reverse = true;
+    std::ifstream trace(o.trace);
+    const ReplayReport rep = replay_raw(generate_box(BoxOptions{}), trace, ro);
+    EXPECT_TRUE(rep.ok()) << rep.results.size();
+    EXPECT_TRUE(rep.restored);
     // The recovered step's rows say how many pieces it took.
     std::istringstream stats(slurp(dir / "stats.csv"));
     std::string line;
