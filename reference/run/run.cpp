@@ -443,15 +443,16 @@ RunOutcome Driver<D>::run() {
     out.exit_code = kExitInvalid;
     return out;
   }
+  // (No frames/ and no run.pvd when no frame is wanted.)
+  std::filesystem::create_directories(o_.frames == "none" ? o_.out : o_.out + "/frames");
   // The trace starts with the header that names its start mesh (docs/trace-format.md):
   // the input, before any refinement (refinements are traced like any operation). Opened
-  // first, so that an unwritable trace path fails before anything is written.
+  // now (it may be inside the output directory), so that an unwritable trace path fails
+  // before any step is run.
   if (!o_.trace.empty()) {
     trace_ = std::make_unique<io::detail::AtomicFile>(o_.trace);
     trace(trace_header(trace_start(m_)));
   }
-  // (No frames/ and no run.pvd when no frame is wanted.)
-  std::filesystem::create_directories(o_.frames == "none" ? o_.out : o_.out + "/frames");
   if (o_.refine_boundary) {
     if constexpr (D == 3) {
       // The boundary refinement pass (thesis fig. 5.5c), journaled like any operation.

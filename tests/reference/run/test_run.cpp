@@ -298,11 +298,12 @@ TEST(RunEndToEnd, BadUsageIsExitTwoWithoutOutput) {
   o.mesh = "/nonexistent.msh";
   EXPECT_EQ(cmd_run(o), 2);
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "stats.csv"));
-  // An unwritable trace fails before anything is written: not even the output directory.
+  // An unwritable trace fails before any step is run and any file is written.
   o.mesh.clear();
   o.trace = "/nonexistent/dir/trace.jsonl";
   EXPECT_EQ(cmd_run(o), 2);
-  EXPECT_FALSE(fs::exists(o.out));
+  EXPECT_FALSE(fs::exists(fs::path(o.out) / "stats.csv"));
+  EXPECT_FALSE(fs::exists(fs::path(o.out) / "summary.json"));
 }
 
 // Step recovery: the built-in bar twisted 180° in 90 steps has a step that ends with an
