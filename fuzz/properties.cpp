@@ -27,6 +27,10 @@ using namespace revmesh::fuzz;
 
 namespace {
 
+// Every certificate of the checker is audited in every property: a certified verdict that
+// the full computation contradicts throws (invariants/checker.hpp).
+const bool audit_certificates = (set_certificate_audit(true), true);
+
 // The checker's verdict on the mesh with world validity ignored (the deformation may
 // have inverted elements; operations must only not make things worse).
 template <int D>

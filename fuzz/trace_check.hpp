@@ -6,13 +6,15 @@
 // replayed with --reverse. Accepted outcomes: any classification of the lines, as long
 // as replay does not throw, and — when it reverses — the starting mesh comes back
 // bit-for-bit. Anything else (an exception, a crash, a sanitizer report, a mesh that is
-// not restored) is a bug.
+// not restored) is a bug. The checker audits its certificates (set_certificate_audit): a
+// certified verdict that the full check contradicts is an exception, hence a bug.
 #pragma once
 
 #include <sstream>
 #include <string>
 #include <string_view>
 
+#include "invariants/checker.hpp"
 #include "reference/generate/generate.hpp"
 #include "reference/io/convert.hpp"
 #include "reference/replay/replay.hpp"
@@ -37,6 +39,7 @@ std::string replay_and_check(const Mesh<D>& start, std::string_view text) {
 }
 
 inline std::string check_trace(std::string_view input) {
+  set_certificate_audit(true);
   static const Mesh<2> rect = [] {
     RectOptions o;
     o.h = 0.5;

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "predicates/filter.hpp"
 
@@ -668,10 +669,45 @@ CheckReport check_mesh(const Mesh<D>& m, const CheckOptions& opt) {
 
 // ---- local --------------------------------------------------------------------------
 
+namespace {
+
+bool g_certificate_audit = false;
+
+// The stars of verts (sorted, alive) in full: boundary closedness through each vertex,
+// connectivity, edge fans, winding.
 template <int D>
-CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
-                         const std::vector<VId>& stars_changed, const std::vector<VId>& stars_moved,
-                         const CheckOptions& opt) {
+void check_stars_in_full(const Mesh<D>& m, const std::vector<VId>& verts, const CheckOptions& opt,
+                         CheckReport& r, const Memos<D>& memos) {
+  // Boundary closedness around the touched vertices: the boundary facets of their stars
+  // (each once: sorted by its sorted key).
+  std::vector<std::pair<Facet<D>, Facet<D>>> keyed;  // (sorted key, facet)
+  for (VId v : verts)
+    for (EId e : m.incident(v))
+      for (int i = 0; i <= D; ++i) {
+        if (m.neighbor(e, i) != kNone || i == m.local_index(e, v)) continue;
+        Facet<D> f = m.facet(e, i), key = f;
+        std::sort(key.begin(), key.end());
+        keyed.emplace_back(key, f);
+      }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<Facet<D>> boundary;
+  for (std::size_t k = 0; k < keyed.size(); ++k)
+    if (k == 0 || keyed[k].first != keyed[k - 1].first) boundary.push_back(keyed[k].second);
+  // Only ridges through a touched vertex are complete in this partial list: every
+  // boundary facet holding such a ridge lies in that vertex's star.
+  check_boundary_closed<D>(boundary, opt, r, &verts);
+  auto neighbor = [&](EId e, int i) { return m.neighbor(e, i); };
+  for (VId v : verts) check_star<D>(m, v, neighbor, opt, r, memos, &verts);
+}
+
+// check_region; with topology_known (check_operation's certificate, see there) the stars
+// of stars_changed are only wound, not walked, and the boundary around them is not
+// checked for closedness.
+template <int D>
+CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements,
+                              const std::vector<VId>& stars_changed,
+                              const std::vector<VId>& stars_moved, const CheckOptions& opt,
+                              bool topology_known) {
   CheckReport r;
   std::vector<EId> es;
   for (EId e : elements)
@@ -743,28 +779,13 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
     if (m.vertex_alive(v)) verts.push_back(v);
   std::sort(verts.begin(), verts.end());
   verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
-  // Boundary closedness around the touched vertices: the boundary facets of their stars
-  // (each once: sorted by its sorted key).
-  std::vector<std::pair<Facet<D>, Facet<D>>> keyed;  // (sorted key, facet)
-  for (VId v : verts)
-    for (EId e : m.incident(v))
-      for (int i = 0; i <= D; ++i) {
-        if (m.neighbor(e, i) != kNone || i == m.local_index(e, v)) continue;
-        Facet<D> f = m.facet(e, i), key = f;
-        std::sort(key.begin(), key.end());
-        keyed.emplace_back(key, f);
-      }
-  std::sort(keyed.begin(), keyed.end());
-  std::vector<Facet<D>> boundary;
-  for (std::size_t k = 0; k < keyed.size(); ++k)
-    if (k == 0 || keyed[k].first != keyed[k - 1].first) boundary.push_back(keyed[k].second);
-  // Only ridges through a touched vertex are complete in this partial list: every
-  // boundary facet holding such a ridge lies in that vertex's star.
-  check_boundary_closed<D>(boundary, opt, r, &verts);
-  auto neighbor = [&](EId e, int i) { return m.neighbor(e, i); };
   OrientationMemo<D> world_memo(m, Space::world), material_memo(m, Space::material);
   const Memos<D> memos{&world_memo, &material_memo};
-  for (VId v : verts) check_star<D>(m, v, neighbor, opt, r, memos, &verts);
+  if (topology_known) {
+    for (VId v : verts) check_winding<D>(m, v, opt, r, false, memos);
+  } else {
+    check_stars_in_full(m, verts, opt, r, memos);
+  }
   // Stars whose elements are the same but some of whose vertices moved: only the winding
   // (of an interior vertex) can have changed.
   std::vector<VId> moved;
@@ -774,6 +795,19 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
   moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
   for (VId v : moved) check_winding<D>(m, v, opt, r, false, memos);
   return r;
+}
+
+}  // namespace
+
+template <int D>
+CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
+                         const std::vector<VId>& stars_changed, const std::vector<VId>& stars_moved,
+                         const CheckOptions& opt) {
+  return check_region_impl(m, elements, stars_changed, stars_moved, opt, false);
+}
+
+void set_certificate_audit(bool on) {
+  g_certificate_audit = on;
 }
 
 template <int D>
@@ -1270,7 +1304,21 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // star covers its neighbourhood as often after as before: once (a new vertex: as often
   // as the old region covered its point, once). Then the material windings need not be
   // computed. (The boundary must be the same facets at the same positions: `certified`.)
+  //
+  // The same certificate gives the topology of the touched stars. The new elements then
+  // cover the region exactly once (the same covering as before, every element positive):
+  // their interiors are disjoint and tile it. A facet of a new element inside the region
+  // is covered on both sides, so it is no facet of the region's boundary (unchanged, and
+  // covered on one side only): it is held by an even number of new elements, hence by
+  // exactly two, on its two sides; and near any point of a new edge or vertex only the
+  // elements holding it cover (an element holding the point inside a facet or an edge
+  // of its own would, with its neighbours across, cover a whole neighbourhood of it
+  // twice). So the new elements form a triangulation of the same region with the same
+  // boundary facets, glued to the rest of the mesh through them as before: every star
+  // stays connected, every edge keeps one fan, the mesh boundary does not change. Then
+  // only the world windings of the touched stars are computed (`topology_known`).
   CheckOptions local_opt = opt;
+  bool topology_known = false;
   if (opt.material_valid_before && certified && !r.has(Invariant::I1_material)) {
     std::vector<Simplex<D>> region = fp.removed;
     region.insert(region.end(), survivors.begin(), survivors.end());
@@ -1282,13 +1330,27 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     for (const auto& s : fp.added)
       for (VId v : s)
         own_vertices = own_vertices && std::binary_search(known.begin(), known.end(), v);
-    if (own_vertices && !common_vertices<D>(region).empty()) local_opt.material = false;
+    if (own_vertices && !common_vertices<D>(region).empty()) {
+      local_opt.material = false;
+      topology_known = true;
+    }
   }
-  const CheckReport local = check_region(m, after_ids, changed, moved, local_opt);
-  CheckReport kept;
-  for (const auto& v : local.violations)
-    if (v.invariant != Invariant::I1_material && v.invariant != Invariant::I2_world)
-      kept.add(v, opt.max_examples);
+  auto without_orientation = [&](const CheckReport& local) {
+    CheckReport kept;
+    for (const auto& v : local.violations)
+      if (v.invariant != Invariant::I1_material && v.invariant != Invariant::I2_world)
+        kept.add(v, opt.max_examples);
+    return kept;
+  };
+  const CheckReport kept = without_orientation(
+      check_region_impl(m, after_ids, changed, moved, local_opt, topology_known));
+  if (g_certificate_audit && topology_known) {
+    const CheckReport full =
+        without_orientation(check_region_impl(m, after_ids, changed, moved, opt, false));
+    if (kept.ok() && !full.ok())
+      throw std::logic_error("check_operation: a certified check missed " +
+                             full.violations.front().kind + ": " + full.violations.front().message);
+  }
   r.merge(kept, opt.max_examples);
   return r;
 }

@@ -160,6 +160,12 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
 template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt = {});
 
+/// For tests: while on, every check that check_operation certifies instead of computing
+/// (the material winding; with it the topology of the touched stars) is computed as
+/// well, and a certified verdict that the computation contradicts throws
+/// std::logic_error. Off by default; the property tests and the trace corpus turn it on.
+void set_certificate_audit(bool on);
+
 /// True iff all the points lie on one line (D = 2) or one plane (D = 3), decided exactly
 /// (true for at most D points, or when all coincide).
 template <int D>
