@@ -361,6 +361,44 @@ TEST(Checker, AnOperationMayNotLeaveAVertexInNoElement) {
   EXPECT_TRUE(check_operation(q, footprint_since(q, qmark)).has("vertex_in_no_element"));
 }
 
+// The certificate of check_operation trusts `material_valid_before`; the audit does not.
+// A star of five triangles around vertex 0 that winds twice around it in material space
+// (ring vertices 144 degrees apart) and once in world space (72 degrees apart), every
+// triangle positive in both. A vertex inserted into one triangle keeps that triangle's
+// boundary: with the (false) claim that material space was valid, the material winding
+// of vertex 0 is certified, not computed, and the check passes; with the audit on, the
+// computed winding (2) contradicts it and check_operation throws.
+TEST(Checker, CertificateAuditComputesWhatWasCertified) {
+  std::vector<Point<2>> world{{0, 0}}, material{{0, 0}};
+  const double pi = std::acos(-1.0);
+  for (int k = 0; k < 5; ++k) {
+    world.push_back({std::cos(2 * pi * k / 5), std::sin(2 * pi * k / 5)});
+    material.push_back({std::cos(4 * pi * k / 5), std::sin(4 * pi * k / 5)});
+  }
+  std::vector<Simplex<2>> els;
+  for (int k = 1; k <= 5; ++k) els.push_back({0, k, k % 5 + 1});
+  auto m = Mesh<2>::from_soup(world, material, els);
+  ASSERT_TRUE(check_mesh(m).has("star_not_injective_material")) << check_mesh(m).summary();
+  ASSERT_FALSE(check_mesh(m).has("star_not_injective_world")) << check_mesh(m).summary();
+  const auto mark = m.mark();
+  m.remove_element(0);  // (0, 1, 2)
+  Point<2> pw{}, pm{};
+  for (VId v : {0, 1, 2})
+    for (int k = 0; k < 2; ++k) pw[k] += world[v][k] / 3, pm[k] += material[v][k] / 3;
+  const VId p = m.add_vertex(pw, pm);
+  for (const Simplex<2>& s : {Simplex<2>{0, 1, p}, Simplex<2>{1, 2, p}, Simplex<2>{2, 0, p}})
+    m.add_element(s);
+  CheckOptions opt;
+  opt.material_valid_before = true;
+  EXPECT_TRUE(check_operation(m, footprint_since(m, mark), opt).ok());
+  opt.material_valid_before = false;
+  EXPECT_TRUE(check_operation(m, footprint_since(m, mark), opt).has("star_not_injective_material"));
+  opt.material_valid_before = true;
+  set_certificate_audit(true);
+  EXPECT_THROW(check_operation(m, footprint_since(m, mark), opt), std::logic_error);
+  set_certificate_audit(false);
+}
+
 TEST(Checker, AnInputMeshWithIsolatedVerticesIsValid) {
   auto m = fixtures::make<3>({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {5, 5, 5}, {-1, 2, 3}},
                              {{0, 1, 2, 3}});
