@@ -169,7 +169,7 @@ mutate reference/remesh/ops/op_boundary_smooth.cpp \
   "  return on_flat_pieces<D>(pts);" \
   "  (void)pts;
   return true;"
-try "boundary smoothing (2D and 3D) without its flatness test"
+unit=test_ops2d try "boundary smoothing (2D and 3D) without its flatness test"
 
 mutate reference/remesh/ops/op3_contract.cpp \
   "    if (!exactly_flat<3>(world) || !exactly_flat<3>(material)) {" \

@@ -3,10 +3,13 @@
 // the mesh equals its snapshot bit-for-bit.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "fixtures.hpp"
 #include "invariants/checker.hpp"
+#include "predicates/predicates.hpp"
+#include "reference/mesh/barycentric.hpp"
 #include "reference/remesh/remesher.hpp"
 
 using namespace revmesh;
@@ -83,6 +86,35 @@ TEST(Contraction, AlongAnExactlyStraightBoundary) {
   EXPECT_FALSE(m.vertex_alive(1));
   EXPECT_EQ(m.num_elements(), 1);
   EXPECT_TRUE(check_mesh(m).ok());
+}
+
+// Boundary smoothing on a boundary that is exactly straight but slanted in world space
+// (world = a linear map of the material rect, dyadic, so the world boundary is exactly
+// the line y = x / 3). Vertex 1 moves in material along y = 0 towards its neighbours'
+// midpoint; its world position, interpolated in the star, is rounded off the line. The
+// flatness test of the new position must refuse that (or find a step that lands on the
+// line exactly): whatever is kept leaves the world boundary exactly straight.
+TEST(BoundarySmoothing, KeepsASlantedStraightBoundaryExact) {
+  const std::vector<Point<2>> mat{{0, 0}, {1.375, 0}, {3, 0}, {0, 2}, {1.5, 2}, {3, 2}};
+  std::vector<Point<2>> world;
+  for (const auto& p : mat) world.push_back({(3 * p[0] + p[1]) / 8, (p[0] + 2 * p[1]) / 8});
+  auto m = Mesh<2>::from_soup(world, mat, {{0, 1, 4}, {0, 4, 3}, {1, 2, 4}, {2, 5, 4}});
+  ASSERT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+  ASSERT_EQ(pred::orient2d(world[0].data(), world[1].data(), world[2].data()), 0);
+  // The full step's world position (material (1.5, 0), in element (1, 2, 4)) is off the
+  // line: without the flatness test of the new position, it would be kept.
+  const double* c[3] = {mat[1].data(), mat[2].data(), mat[4].data()};
+  const Point<2> target{1.5, 0};
+  double lambda[3];
+  ASSERT_TRUE(barycentric_in<2>(c, target.data(), lambda));
+  Point<2> w{};
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 2; ++k) w[k] += lambda[i] * world[std::array<int, 3>{1, 2, 4}[i]][k];
+  ASSERT_NE(pred::orient2d(world[0].data(), w.data(), world[2].data()), 0);
+  Remesher<2> r(m, Measure<2>(), config_full());
+  EXPECT_NO_THROW(r.smooth_boundary_vertex(1));
+  EXPECT_EQ(pred::orient2d(m.world(0).data(), m.world(1).data(), m.world(2).data()), 0);
+  EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
 }
 
 TEST(Contraction, RefusesToPullABoundaryVertexInside) {
