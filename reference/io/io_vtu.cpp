@@ -138,13 +138,16 @@ int b64_value(unsigned char c) {
 
 // Decodes base64 group by group, so that separately padded streams written one after the
 // other (header, then data, as VTK does) decode to the concatenation of their bytes.
+//
+// Only a window of the decoded bytes is held: drop_before() forgets the bytes before a
+// position, so that a large array is decoded in pieces, not into a copy of its own size.
 class B64Stream {
  public:
-  explicit B64Stream(std::string_view s) : s_(s) { out_.reserve(s.size() / 4 * 3 + 3); }
-  // Decodes until out() holds at least n bytes; false if the text ends first.
-  // Throws the message through err on invalid characters.
+  explicit B64Stream(std::string_view s) : s_(s) {}
+  // Decodes until the bytes before position n are all decoded; false if the text ends
+  // first. Throws the message through err on invalid characters.
   bool need(std::size_t n, std::string& err) {
-    while (out_.size() < n) {
+    while (dropped_ + out_.size() < n) {
       char g[4];
       int k = 0;
       while (k < 4 && p_ < s_.size()) {
@@ -187,34 +190,51 @@ class B64Stream {
     }
     return true;
   }
-  const std::string& out() const { return out_; }
+  // The decoded bytes [from, from + n) (decoded by need(from + n), not dropped).
+  std::string_view bytes(std::size_t from, std::size_t n) const {
+    return std::string_view(out_).substr(from - dropped_, n);
+  }
+  // False if the text is too short to decode to n bytes (four characters make three).
+  bool may_hold(std::size_t n) const { return s_.size() / 4 >= (n + 2) / 3; }
+  // Forgets the decoded bytes before position n (at most those decoded).
+  void drop_before(std::size_t n) {
+    if (n <= dropped_) return;
+    const std::size_t k = std::min(n - dropped_, out_.size());
+    out_.erase(0, k);
+    dropped_ += k;
+  }
 
  private:
   std::string_view s_;
   std::size_t p_ = 0;
-  std::string out_;
+  std::string out_;          // decoded bytes from position dropped_ on
+  std::size_t dropped_ = 0;  // decoded bytes forgotten
 };
 
-// A byte source for binary arrays: raw bytes or a base64 stream, read as a growing prefix.
+// A byte source for binary arrays: raw bytes or a base64 stream, read front to back.
 class Bytes {
  public:
   explicit Bytes(std::string_view raw) : raw_(raw), is_raw_(true) {}
   explicit Bytes(B64Stream* b64) : b64_(b64), is_raw_(false) {}
-  // The first n bytes, or false (err set) if there are not that many.
-  bool prefix(std::size_t n, std::string_view& out, std::string& err) {
+  // False if there cannot be n bytes (a necessary condition, without decoding them).
+  bool may_hold(std::size_t n) const { return is_raw_ ? raw_.size() >= n : b64_->may_hold(n); }
+  // The n bytes from position `from`, or false (err set) if there are not that many. The
+  // bytes before `from` are not asked for again.
+  bool window(std::size_t from, std::size_t n, std::string_view& out, std::string& err) {
     if (is_raw_) {
-      if (raw_.size() < n) {
+      if (raw_.size() < from + n) {
         err = "binary data truncated";
         return false;
       }
-      out = raw_.substr(0, n);
+      out = raw_.substr(from, n);
       return true;
     }
-    if (!b64_->need(n, err)) {
+    b64_->drop_before(from);
+    if (!b64_->need(from + n, err)) {
       if (err.empty()) err = "binary data truncated";
       return false;
     }
-    out = std::string_view(b64_->out()).substr(0, n);
+    out = b64_->bytes(from, n);
     return true;
   }
 
@@ -452,26 +472,36 @@ class VtuReader {
     return holder;
   }
 
-  // Decodes a binary array (after base64 or raw) into exactly nbytes of data.
-  std::string decode_binary(const ArrayInfo& a, Bytes& src, std::size_t nbytes) const {
+  // Decodes a binary array (after base64 or raw), exactly nbytes of data, and hands it to
+  // sink(bytes, offset) piece by piece, in order; each piece holds whole values of es
+  // bytes. (In pieces, so that a large array costs no copy of its own size.)
+  template <class Sink>
+  void decode_binary(const ArrayInfo& a, Bytes& src, std::size_t nbytes, std::size_t es,
+                     Sink&& sink) const {
     const std::size_t hs = info_.header_size;
     std::string err;
     std::string_view pre;
-    auto need = [&](std::size_t n) {
-      if (!src.prefix(n, pre, err)) fail_array(a, err);
+    auto need = [&](std::size_t from, std::size_t n) {
+      if (!src.window(from, n, pre, err)) fail_array(a, err);
     };
     auto word = [&](std::size_t i) {
       return read_uint(pre.data() + i * hs, hs, info_.little_endian);
     };
     if (!info_.zlib) {
-      need(hs);
+      need(0, hs);
       std::uint64_t n = word(0);
       if (n != nbytes)
         fail_array(a, "holds " + std::to_string(n) + " bytes, expected " + std::to_string(nbytes));
-      need(hs + nbytes);
-      return std::string(pre.substr(hs, nbytes));
+      // Before the caller allocates for the values: the text is long enough to hold them.
+      if (!src.may_hold(hs + nbytes)) fail_array(a, "binary data truncated");
+      constexpr std::size_t kPiece = std::size_t{1} << 16;  // a multiple of every es
+      for (std::size_t done = 0; done < nbytes; done += kPiece) {
+        need(hs + done, std::min(kPiece, nbytes - done));
+        sink(pre, done);
+      }
+      return;
     }
-    need(3 * hs);
+    need(0, 3 * hs);
     std::uint64_t nb = word(0), bs = word(1), last = word(2);
     if (nb > (std::uint64_t(1) << 32) || bs > (std::uint64_t(1) << 32) || last > bs)
       fail_array(a, "invalid compression header");
@@ -480,7 +510,7 @@ class VtuReader {
       fail_array(a,
                  "holds " + std::to_string(total) + " bytes, expected " + std::to_string(nbytes));
     std::size_t hlen = static_cast<std::size_t>((3 + nb) * hs);
-    need(hlen);
+    need(0, hlen);
     std::vector<std::uint64_t> cs(static_cast<std::size_t>(nb));
     std::uint64_t csum = 0;
     for (std::size_t i = 0; i < cs.size(); ++i) {
@@ -488,7 +518,6 @@ class VtuReader {
       if (cs[i] > (std::uint64_t(1) << 32)) fail_array(a, "invalid compressed block size");
       csum += cs[i];
     }
-    need(hlen + static_cast<std::size_t>(csum));
     // Deflate expands at most 1032:1: reject a header that claims more before allocating it.
     for (std::size_t i = 0; i < cs.size(); ++i) {
       std::uint64_t want = (i + 1 == cs.size()) ? nbytes - i * bs : bs;
@@ -496,21 +525,27 @@ class VtuReader {
         fail_array(a, "zlib block " + std::to_string(i) + " claims " + std::to_string(want) +
                           " bytes from " + std::to_string(cs[i]) + " compressed bytes");
     }
-    std::string out(nbytes, '\0');
-    std::size_t in_off = hlen, out_off = 0;
+    need(hlen, static_cast<std::size_t>(csum));
+    // Block by block, unless a block would end inside a value: then all at once.
+    const bool by_block = bs % es == 0;
+    std::string out(
+        by_block ? static_cast<std::size_t>(std::min<std::uint64_t>(bs, nbytes)) : nbytes, '\0');
+    std::size_t in_off = 0, out_off = 0;
     for (std::size_t i = 0; i < cs.size(); ++i) {
       std::size_t want = (i + 1 == cs.size()) ? static_cast<std::size_t>(nbytes - out_off)
                                               : static_cast<std::size_t>(bs);
       uLongf dest_len = static_cast<uLongf>(want);
-      int rc = ::uncompress(reinterpret_cast<Bytef*>(out.data() + out_off), &dest_len,
+      char* dest = out.data() + (by_block ? 0 : out_off);
+      int rc = ::uncompress(reinterpret_cast<Bytef*>(dest), &dest_len,
                             reinterpret_cast<const Bytef*>(pre.data() + in_off),
                             static_cast<uLong>(cs[i]));
       if (rc != Z_OK || dest_len != want)
         fail_array(a, "zlib block " + std::to_string(i) + " does not decompress");
+      if (by_block) sink(std::string_view(out.data(), want), out_off);
       in_off += static_cast<std::size_t>(cs[i]);
       out_off += want;
     }
-    return out;
+    if (!by_block) sink(std::string_view(out), 0);
   }
 
   // Reads an array of count values, as doubles or integers (ints out of int64: -1).
@@ -557,12 +592,74 @@ class VtuReader {
     const std::size_t es = size_of(dt);
     if (count > (std::size_t(1) << 40) / es) fail_array(a, "too large");
     const std::size_t nbytes = count * es;
-    std::string data;
+    const bool le = info_.little_endian;
+    auto sink = [&](std::string_view bytes, std::size_t offset) {
+      if (out.size() != count) out.resize(count);  // the data is there: see decode_binary
+      const std::size_t first = offset / es;
+      for (std::size_t k = 0; k < bytes.size() / es; ++k) {
+        const std::size_t i = first + k;
+        const char* p = bytes.data() + k * es;
+        std::uint64_t u = read_uint(p, es, le);
+        T v{};
+        switch (dt) {
+          case DType::i8:
+            v = static_cast<T>(static_cast<std::int8_t>(u));
+            break;
+          case DType::i16:
+            v = static_cast<T>(static_cast<std::int16_t>(u));
+            break;
+          case DType::i32:
+            v = static_cast<T>(static_cast<std::int32_t>(u));
+            break;
+          case DType::i64:
+            v = static_cast<T>(static_cast<std::int64_t>(u));
+            break;
+          case DType::u8:
+          case DType::u16:
+          case DType::u32:
+            v = static_cast<T>(u);
+            break;
+          case DType::u64:
+            if constexpr (std::is_same_v<T, double>)
+              v = static_cast<double>(u);
+            else
+              v = u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
+                      ? -1
+                      : static_cast<std::int64_t>(u);
+            break;
+          case DType::f32: {
+            float f;
+            std::uint32_t w = static_cast<std::uint32_t>(u);
+            std::memcpy(&f, &w, 4);
+            if constexpr (std::is_same_v<T, double>)
+              v = static_cast<double>(f);
+            else
+              fail_array(a, "floating-point data where integers are expected");
+            break;
+          }
+          case DType::f64: {
+            double f;
+            std::memcpy(&f, &u, 8);
+            if constexpr (std::is_same_v<T, double>)
+              v = f;
+            else
+              fail_array(a, "floating-point data where integers are expected");
+            break;
+          }
+          default:
+            break;
+        }
+        if constexpr (std::is_same_v<T, double>)
+          if (!std::isfinite(v))
+            fail_array(a, "NaN or infinite value at index " + std::to_string(i));
+        out[i] = v;
+      }
+    };
     if (fmt == "binary") {
       std::string holder;
       B64Stream b64(joined_text(a, holder));
       Bytes src(&b64);
-      data = decode_binary(a, src, nbytes);
+      decode_binary(a, src, nbytes, es, sink);
     } else if (fmt == "appended") {
       if (!info_.have_appended) fail_array(a, "format appended but no AppendedData");
       std::int64_t off = 0;
@@ -572,72 +669,14 @@ class VtuReader {
       std::string_view rest = info_.appended.substr(static_cast<std::size_t>(off));
       if (info_.appended_raw) {
         Bytes src(rest);
-        data = decode_binary(a, src, nbytes);
+        decode_binary(a, src, nbytes, es, sink);
       } else {
         B64Stream b64(rest);
         Bytes src(&b64);
-        data = decode_binary(a, src, nbytes);
+        decode_binary(a, src, nbytes, es, sink);
       }
     } else {
       fail_array(a, "unknown format '" + printable(fmt) + "'");
-    }
-    out.resize(count);
-    const bool le = info_.little_endian;
-    for (std::size_t i = 0; i < count; ++i) {
-      const char* p = data.data() + i * es;
-      std::uint64_t u = read_uint(p, es, le);
-      T v{};
-      switch (dt) {
-        case DType::i8:
-          v = static_cast<T>(static_cast<std::int8_t>(u));
-          break;
-        case DType::i16:
-          v = static_cast<T>(static_cast<std::int16_t>(u));
-          break;
-        case DType::i32:
-          v = static_cast<T>(static_cast<std::int32_t>(u));
-          break;
-        case DType::i64:
-          v = static_cast<T>(static_cast<std::int64_t>(u));
-          break;
-        case DType::u8:
-        case DType::u16:
-        case DType::u32:
-          v = static_cast<T>(u);
-          break;
-        case DType::u64:
-          if constexpr (std::is_same_v<T, double>)
-            v = static_cast<double>(u);
-          else
-            v = u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
-                    ? -1
-                    : static_cast<std::int64_t>(u);
-          break;
-        case DType::f32: {
-          float f;
-          std::uint32_t w = static_cast<std::uint32_t>(u);
-          std::memcpy(&f, &w, 4);
-          if constexpr (std::is_same_v<T, double>)
-            v = static_cast<double>(f);
-          else
-            fail_array(a, "floating-point data where integers are expected");
-          break;
-        }
-        case DType::f64: {
-          double f;
-          std::memcpy(&f, &u, 8);
-          if constexpr (std::is_same_v<T, double>)
-            v = f;
-          else
-            fail_array(a, "floating-point data where integers are expected");
-          break;
-        }
-        default:
-          break;
-      }
-      if constexpr (std::is_same_v<T, double>)
-        if (!std::isfinite(v)) fail_array(a, "NaN or infinite value at index " + std::to_string(i));
-      out[i] = v;
     }
     return out;
   }
@@ -689,6 +728,15 @@ class VtuReader {
 
     std::vector<std::int32_t> tris, tets;
     CellNames names;  // cell indices, as ParaView numbers cells
+    {
+      // Sized once: the largest arrays of the reading, grown by doubling they took twice.
+      std::size_t ntets = 0, ntris = 0;
+      for (std::int64_t type : ty) ntets += type == 10, ntris += type == 5;
+      tets.reserve(4 * ntets);
+      names.tets.reserve(ntets);
+      tris.reserve(3 * ntris);
+      names.tris.reserve(ntris);
+    }
     std::int64_t start = 0;
     for (std::size_t c = 0; c < nc; ++c) {
       std::int64_t end = off[c];

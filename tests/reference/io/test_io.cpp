@@ -531,6 +531,33 @@ TEST(ReadVtu, AppendedRawAndBase64) {
   }
 }
 
+// A header that claims more values than the file holds fails as truncated before the
+// values are allocated (here 51 GB: the allocation itself would fail, not as an IoError).
+TEST(ReadVtu, AnArrayLongerThanItsFileFailsBeforeAllocating) {
+  const std::uint64_t n = 3ull * 2147483647ull * 8ull;  // Points of the largest count
+  const std::string header(reinterpret_cast<const char*>(&n), 8), zeros(100000, '\0');
+  for (bool raw : {true, false}) {
+    const std::string head =
+        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+        "header_type=\"UInt64\">\n<UnstructuredGrid><Piece NumberOfPoints=\"2147483647\" "
+        "NumberOfCells=\"0\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" ";
+    const std::string xml =
+        raw ? head +
+                  "format=\"appended\" offset=\"0\"/></Points>\n</Piece></UnstructuredGrid>\n"
+                  "<AppendedData encoding=\"raw\">_" +
+                  header + zeros + "</AppendedData>\n</VTKFile>\n"
+            : head + "format=\"binary\">" + base64(header + zeros) +
+                  "</DataArray></Points>\n</Piece></UnstructuredGrid>\n</VTKFile>\n";
+    TmpDir dir;
+    try {
+      read_mesh(dir.write("long.vtu", xml));
+      ADD_FAILURE() << "read";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Files written by meshio 5 (tests/data, see scripts/interop_io.sh): zlib with the UInt32
 // multi-block header, uncompressed binary, Float32 points with line cells.
 TEST(ReadVtu, MeshioFiles) {
