@@ -145,6 +145,14 @@ std::size_t RejectionMemory::hash(const Key& k) {
   return static_cast<std::size_t>(h);
 }
 
+bool RejectionMemory::recallable(const Entry& e) const {
+  if (e.time < forget_before_) return false;
+  for (VId v : e.watch)
+    if (v != kNone && static_cast<std::size_t>(v) < changed_.size() && changed_[v] >= e.time)
+      return false;
+  return true;
+}
+
 Reason RejectionMemory::recall(const Key& k) const {
   if (table_.empty()) return Reason::ok;
   const std::size_t mask = table_.size() - 1;
@@ -152,11 +160,7 @@ Reason RejectionMemory::recall(const Key& k) const {
     const Entry& e = table_[i];
     if (e.time == 0) return Reason::ok;
     if (!e.holds(k)) continue;
-    if (e.time < forget_before_) return Reason::ok;
-    for (VId v : e.watch)
-      if (v != kNone && static_cast<std::size_t>(v) < changed_.size() && changed_[v] >= e.time)
-        return Reason::ok;
-    return e.reason;
+    return recallable(e) ? e.reason : Reason::ok;
   }
 }
 
@@ -173,23 +177,39 @@ void RejectionMemory::insert(const Entry& entry) {
   }
 }
 
-void RejectionMemory::remember(const Key& k, Reason r, const Watch& watch) {
-  if (4 * (used_ + 1) > 3 * table_.size()) {
-    // Three quarters full: grow (or just drop what a new step made stale), keeping the
-    // current entries with their times, to a table at most half full. (Linear probing
-    // stays short at that load, and the table, the largest allocation of a run on a big
-    // mesh, is half what a quarter-full table would be.)
-    std::vector<Entry> old;
-    old.swap(table_);
-    std::size_t live = 0;
-    for (const Entry& e : old) live += e.time >= forget_before_;
-    std::size_t size = 64;
-    while (size < 2 * (live + 1)) size *= 2;
-    table_.assign(size, Entry{});
-    used_ = 0;
+void RejectionMemory::rebuild() {
+  std::vector<Entry> old;
+  old.swap(table_);
+  // Only what can still be recalled is kept: entries of an earlier step, or whose watched
+  // stars changed since, never answer again.
+  std::size_t live = 0;
+  for (const Entry& e : old) live += e.time != 0 && recallable(e);
+  // At the cap, the newest quarter of the cap is kept (by time; entries of the same time
+  // go together, so perhaps fewer).
+  std::uint64_t keep_after = 0;
+  if (2 * (live + 1) > kMaxSlots) {
+    std::vector<std::uint64_t> times;
+    times.reserve(live);
     for (const Entry& e : old)
-      if (e.time >= forget_before_) insert(e);
+      if (e.time != 0 && recallable(e)) times.push_back(e.time);
+    const std::size_t keep = kMaxSlots / 4;
+    std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(keep), times.end(),
+                     std::greater<>());
+    keep_after = times[keep];
+    live = keep;
   }
+  std::size_t size = 64;
+  while (size < 2 * (live + 1)) size *= 2;
+  table_.assign(size, Entry{});
+  used_ = 0;
+  for (const Entry& e : old)
+    if (e.time > keep_after && recallable(e)) insert(e);
+}
+
+void RejectionMemory::remember(const Key& k, Reason r, const Watch& watch) {
+  // Three quarters full: rebuild, to a table at most half full. (Linear probing stays
+  // short at that load.)
+  if (4 * (used_ + 1) > 3 * table_.size()) rebuild();
   Entry e;
   e.time = clock_;
   e.watch = watch;

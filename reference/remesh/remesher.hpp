@@ -197,6 +197,8 @@ class RejectionMemory {
   void new_step() { forget_before_ = ++clock_; }
   /// Committed change: advance the clock (stamps after this are "later").
   void tick() { ++clock_; }
+  /// The table's size in entries (at most kMaxSlots).
+  std::size_t slots() const { return table_.size(); }
 
  private:
   // 40 bytes (the key flattened, so that op and reason share one word's padding): the
@@ -209,8 +211,19 @@ class RejectionMemory {
     Reason reason = Reason::ok;
     bool holds(const Key& k) const { return op == k.op && v == k.v; }
   };
+
+ public:
+  // The table's largest size (1.3 MB). A rejection forgotten for want of room is only
+  // tried again, and rejected again: the work grows a little, the result stays the same.
+  // Without a cap the table grew with the step's rejections: 10 MB, a third of the heap,
+  // on a 144,000-tet bar.
+  static constexpr std::size_t kMaxSlots = std::size_t{1} << 15;
+
+ private:
   static std::size_t hash(const Key& k);
+  bool recallable(const Entry& e) const;
   void insert(const Entry& e);
+  void rebuild();
   std::vector<std::uint64_t> changed_;  ///< per vertex slot
   std::vector<Entry> table_;            ///< open addressing, linear probing
   std::size_t used_ = 0;

@@ -11,6 +11,7 @@
 #include "reference/generate/generate.hpp"
 #include "reference/io/convert.hpp"
 #include "reference/io/io.hpp"
+#include "reference/remesh/remesher.hpp"
 #include "reference/replay/replay.hpp"
 #include "reference/run/run.hpp"
 
@@ -189,6 +190,25 @@ TEST(RunEndToEnd3D, RejectionMemoryCheckedOnAFinerBar) {
   o.out = (dir / "out").string();
   o.quiet = true;
   EXPECT_NO_THROW(run_driver(o));
+}
+
+// The memory is bounded: past its cap it keeps the newest rejections and forgets the
+// oldest (which are then only tried again).
+TEST(RejectionMemory, StaysWithinItsCapAndKeepsTheNewest) {
+  RejectionMemory mem;
+  const int n = 3 * static_cast<int>(RejectionMemory::kMaxSlots);
+  auto key = [](int i) { return RejectionMemory::Key{Op::smoothing, {i, kNone, kNone}}; };
+  for (int i = 0; i < n; ++i) {
+    mem.remember(key(i), Reason::no_improvement, RejectionMemory::watch_of(key(i)));
+    mem.tick();
+    ASSERT_LE(mem.slots(), RejectionMemory::kMaxSlots);
+  }
+  EXPECT_EQ(mem.recall(key(n - 1)), Reason::no_improvement);
+  EXPECT_EQ(mem.recall(key(0)), Reason::ok);  // forgotten
+  // What a changed star made stale is dropped first, and never recalled.
+  mem.touch(n - 1);
+  mem.tick();
+  EXPECT_EQ(mem.recall(key(n - 1)), Reason::ok);
 }
 
 TEST(RunEndToEnd, CompressRemovesElements) {
