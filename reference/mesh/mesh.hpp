@@ -187,6 +187,7 @@ class Mesh {
   void link(EId e);    // sets adjacency of e and its neighbours, adds e to incidence
   void unlink(EId e);  // the reverse
   VId fewest_incident(const Facet<D>& f) const;
+  void grow_vertex_arrays();  // room for one more vertex slot (detail::make_room)
 
   std::vector<Point<D>> world_, material_;
   std::vector<std::uint8_t> vertex_alive_;

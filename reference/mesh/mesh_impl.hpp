@@ -7,11 +7,24 @@
 namespace revmesh {
 
 namespace detail {
+// Whether s holds every one of the n ids at vs. Without early exits: the incidence scans
+// that call it reject most elements, and a branch per comparison mispredicts there.
 template <int D>
 bool contains_all(const Simplex<D>& s, const VId* vs, int n) {
-  for (int k = 0; k < n; ++k)
-    if (std::find(s.begin(), s.end(), vs[k]) == s.end()) return false;
-  return true;
+  int held = 0;
+  for (int k = 0; k < n; ++k) {
+    bool in = false;
+    for (int i = 0; i <= D; ++i) in |= s[i] == vs[k];
+    held += in;
+  }
+  return held == n;
+}
+// Room for one more entry in v: a full vector grows by an eighth, not twice its size. A
+// mesh that gains a few elements or vertices over its input (the first insertions of a
+// run) then does not carry twice its arrays.
+template <class T>
+void make_room(std::vector<T>& v) {
+  if (v.size() == v.capacity()) v.reserve(v.size() + v.size() / 8 + 16);
 }
 inline bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -180,10 +193,7 @@ void Mesh<D>::link(EId e) {
     for (EId g : incident_[w]) {
       if (g == e) continue;
       const Simplex<D>& t = elements_[g];
-      bool holds = true;  // g contains w; does it contain the facet's other vertices?
-      for (int k = 0; k < D && holds; ++k)
-        if (f[k] != w) holds = std::find(t.begin(), t.end(), f[k]) != t.end();
-      if (!holds || has_repeated_vertex<D>(t)) continue;
+      if (!detail::contains_all<D>(t, f.data(), D) || has_repeated_vertex<D>(t)) continue;
       if (found < 3) others[found] = g;
       ++found;
     }
@@ -252,6 +262,8 @@ EId Mesh<D>::add_element(const Simplex<D>& s) {
   bool appended = free_elements_.empty();
   if (appended) {
     e = element_slots();
+    detail::make_room(elements_);
+    detail::make_room(adjacency_);
     elements_.push_back(s);
     adjacency_.push_back({});
     adjacency_.back().fill(kNone);
@@ -276,11 +288,20 @@ void Mesh<D>::remove_element(EId e) {
 }
 
 template <int D>
+void Mesh<D>::grow_vertex_arrays() {
+  detail::make_room(world_);
+  detail::make_room(material_);
+  detail::make_room(vertex_alive_);
+  detail::make_room(incident_);
+}
+
+template <int D>
 VId Mesh<D>::add_vertex(const Point<D>& w, const Point<D>& m) {
   VId v;
   bool appended = free_vertices_.empty();
   if (appended) {
     v = vertex_slots();
+    grow_vertex_arrays();
     world_.push_back(w);
     material_.push_back(m);
     vertex_alive_.push_back(1);
@@ -301,6 +322,7 @@ VId Mesh<D>::add_vertex_at(VId id, const Point<D>& w, const Point<D>& m) {
   if (id == vertex_slots() && free_vertices_.empty()) return add_vertex(w, m);
   if (id == vertex_slots()) {
     // Append without touching the free list.
+    grow_vertex_arrays();
     world_.push_back(w);
     material_.push_back(m);
     vertex_alive_.push_back(1);
