@@ -98,6 +98,16 @@ std::string element_text(const CheckOptions& opt, EId e) {
   return opt.element_name ? opt.element_name(e) : std::to_string(e);
 }
 
+// Grows a per-slot array to n entries of 0, with an eighth to spare rather than the
+// doubling of resize(): these arrays follow the mesh's element slots, which grow by
+// one at a time.
+template <class T>
+void grow_to(std::vector<T>& v, std::size_t n) {
+  if (v.size() >= n) return;
+  if (v.capacity() < n) v.reserve(n + n / 8);
+  v.resize(n, 0);
+}
+
 template <class Array>
 std::vector<std::int64_t> to_ids(const Array& a) {
   return std::vector<std::int64_t>(a.begin(), a.end());
@@ -149,10 +159,8 @@ class OrientationMemo {
  public:
   OrientationMemo(const Mesh<D>& m, Space sp) : m_(m), sp_(sp), st_(storage(sp)) {
     const std::size_t n = static_cast<std::size_t>(m.element_slots());
-    if (st_.stamp.size() < n) {
-      st_.stamp.resize(n, 0);
-      st_.sign.resize(n, 0);
-    }
+    grow_to(st_.stamp, n);
+    grow_to(st_.sign, n);
     if (++st_.generation == 0) {  // wrapped: start afresh
       std::fill(st_.stamp.begin(), st_.stamp.end(), 0);
       st_.generation = 1;
@@ -308,8 +316,7 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
   // slot (0: not in the star, 1: in it, 2: walked to); it is all 0 between calls.
   thread_local std::vector<std::uint8_t> state;
   thread_local std::vector<EId> todo;
-  if (state.size() < static_cast<std::size_t>(m.element_slots()))
-    state.resize(m.element_slots(), 0);
+  grow_to(state, static_cast<std::size_t>(m.element_slots()));
   for (EId e : star) state[e] = 1;
   todo.assign(1, star[0]);
   state[star[0]] = 2;
@@ -369,6 +376,7 @@ void check_winding(const Mesh<D>& m, VId v, const CheckOptions& opt, CheckReport
     int winding = 0;
     if (!star_winding_memo<D>(m, v, star, sp, winding, memos.of(sp)))
       continue;  // a star element not positive: reported as such
+    if (sp == Space::world && opt.world_memo && winding == 1) opt.world_memo->set(v, true);
     if (winding != 1) {
       Violation viol;
       viol.invariant = Invariant::I3_manifold;
@@ -700,15 +708,57 @@ void check_stars_in_full(const Mesh<D>& m, const std::vector<VId>& verts, const 
   for (VId v : verts) check_star<D>(m, v, neighbor, opt, r, memos, &verts);
 }
 
+// The elements holding each facet of e (facet i: opposite vertex i; e among them), up to
+// 8 each in held[i], their number in n[i], from the incidence lists. The D facets through
+// the vertex w of e with the shortest list come from one scan of that list (an element
+// holds facet i iff it holds every vertex of e but perhaps the i-th); the one opposite w
+// from the shortest list among its own vertices.
+template <int D>
+void facet_holders(const Mesh<D>& m, EId e, EId (&held)[D + 1][8], int (&n)[D + 1]) {
+  const Simplex<D>& s = m.element(e);
+  int w = 0;
+  for (int i = 1; i <= D; ++i)
+    if (m.incident(s[i]).size() < m.incident(s[w]).size()) w = i;
+  constexpr unsigned kAll = (1u << (D + 1)) - 1;
+  for (int i = 0; i <= D; ++i) n[i] = 0;
+  for (EId g : m.incident(s[w])) {
+    const Simplex<D>& t = m.element(g);
+    unsigned mask = 0;  // which vertices of e g holds (without branches: most hold few)
+    for (int i = 0; i <= D; ++i) {
+      bool in = false;
+      for (int j = 0; j <= D; ++j) in |= t[j] == s[i];
+      mask |= static_cast<unsigned>(in) << i;
+    }
+    for (int i = 0; i <= D; ++i)
+      if (i != w && (mask | (1u << i)) == kAll) {
+        if (n[i] < 8) held[i][n[i]] = g;
+        ++n[i];
+      }
+  }
+  const Facet<D> f = m.facet(e, w);
+  n[w] = m.elements_containing(f.data(), D, held[w], 8);
+}
+
 // check_region; with topology_known (check_operation's certificate, see there) the stars
 // of stars_changed are only wound, not walked, and the boundary around them is not
-// checked for closedness.
+// checked for closedness; with world_known as well, not even wound (their world
+// windings are certified too, and the material ones are off).
 template <int D>
 CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements,
                               const std::vector<VId>& stars_changed,
                               const std::vector<VId>& stars_moved, const CheckOptions& opt,
-                              bool topology_known) {
+                              bool topology_known, bool world_known = false) {
   CheckReport r;
+  // What the memo said about these stars was about the mesh before: forget it; the
+  // windings below (or the certificate) say it again for the mesh now.
+  // (With world_known the certificate says it again for the touched stars of the mesh
+  // now exactly as the memo had it: interior ones wound once, boundary ones unknown; only
+  // the vertices that died are forgotten.)
+  if (opt.world_memo) {
+    for (VId v : stars_changed)
+      if (!world_known || !m.vertex_alive(v)) opt.world_memo->set(v, false);
+    for (VId v : stars_moved) opt.world_memo->set(v, false);
+  }
   std::vector<EId> es;
   for (EId e : elements)
     if (m.element_alive(e)) es.push_back(e);
@@ -732,11 +782,13 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
     }
     if (!opt.manifold) continue;
     // Facets of e: the elements containing each one, from the incidence lists.
+    EId held[D + 1][8];
+    int n_held[D + 1];
+    facet_holders(m, e, held, n_held);
     for (int i = 0; i <= D; ++i) {
       const Facet<D> f = m.facet(e, i);
-      EId held[8];
-      const int n_holders = m.elements_containing(f.data(), D, held, 8);
-      const std::vector<EId> holders(held, held + std::min(n_holders, 8));
+      const int n_holders = n_held[i];
+      const std::vector<EId> holders(held[i], held[i] + std::min(n_holders, 8));
       if (std::find(holders.begin(), holders.end(), e) == holders.end()) {
         Violation v{Invariant::data_structure,
                     "incidence",
@@ -781,7 +833,9 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
   verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
   OrientationMemo<D> world_memo(m, Space::world), material_memo(m, Space::material);
   const Memos<D> memos{&world_memo, &material_memo};
-  if (topology_known) {
+  if (topology_known && world_known) {
+    // Certified: nothing to compute (the memo stands, see above).
+  } else if (topology_known) {
     for (VId v : verts) check_winding<D>(m, v, opt, r, false, memos);
   } else {
     check_stars_in_full(m, verts, opt, r, memos);
@@ -1046,6 +1100,31 @@ bool closed_on_each_plane(const std::vector<SignedFacet<D>>& facets) {
 }
 
 }  // namespace
+
+// The world windings, certified (given the material certificate: the region's boundary
+// and all positions unchanged, every new element positive in material space). The same
+// argument as in material space, in world space: if the region before is embedded in the
+// world too and every new element is positive there, the new elements tile it exactly
+// once, and near any touched vertex only the elements holding it cover, as before; so
+// every touched star covers its world neighbourhood as often as before. The memo gives
+// both premises: a common vertex u of the region whose world star was all positive and
+// wound once (its cones at u do not overlap, so the region, inside that star, is
+// embedded), and every touched interior vertex wound once before. Then each still winds
+// once. Only for operations that move and create no vertex (the flips and removals).
+template <int D>
+bool world_certified(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt,
+                     const CheckReport& r, const std::vector<VId>& common,
+                     const std::vector<VId>& touched) {
+  if (!opt.world || !opt.world_memo || !fp.moved.empty() || !fp.new_vertices.empty() ||
+      r.has(Invariant::I2_world))
+    return false;
+  const WorldWindingMemo& memo = *opt.world_memo;
+  if (std::none_of(common.begin(), common.end(), [&](VId u) { return memo.known(u); }))
+    return false;
+  for (VId v : touched)
+    if (!memo.known(v) && m.vertex_alive(v) && !m.is_boundary_vertex(v)) return false;
+  return true;
+}
 
 template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt) {
@@ -1318,7 +1397,7 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // stays connected, every edge keeps one fan, the mesh boundary does not change. Then
   // only the world windings of the touched stars are computed (`topology_known`).
   CheckOptions local_opt = opt;
-  bool topology_known = false;
+  bool topology_known = false, world_known = false;
   if (opt.material_valid_before && certified && !r.has(Invariant::I1_material)) {
     std::vector<Simplex<D>> region = fp.removed;
     region.insert(region.end(), survivors.begin(), survivors.end());
@@ -1330,9 +1409,11 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     for (const auto& s : fp.added)
       for (VId v : s)
         own_vertices = own_vertices && std::binary_search(known.begin(), known.end(), v);
-    if (own_vertices && !common_vertices<D>(region).empty()) {
+    const std::vector<VId> common = common_vertices<D>(region);
+    if (own_vertices && !common.empty()) {
       local_opt.material = false;
       topology_known = true;
+      world_known = world_certified(m, fp, opt, r, common, changed);
     }
   }
   auto without_orientation = [&](const CheckReport& local) {
@@ -1343,7 +1424,7 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     return kept;
   };
   const CheckReport kept = without_orientation(
-      check_region_impl(m, after_ids, changed, moved, local_opt, topology_known));
+      check_region_impl(m, after_ids, changed, moved, local_opt, topology_known, world_known));
   if (g_certificate_audit && topology_known) {
     const CheckReport full =
         without_orientation(check_region_impl(m, after_ids, changed, moved, opt, false));

@@ -66,6 +66,31 @@ struct OrientationCounts {
   ///@}
 };
 
+/// What a caller knows about world windings across operations (see check_operation):
+/// once[v] != 0 says that v is an interior vertex whose world star is all positive and
+/// covers v's neighbourhood exactly once. check_operation reads it for the mesh before
+/// the operation and leaves it right for the mesh after (for every vertex whose star the
+/// operation changed). A caller that changes the mesh in any other way (a deformation)
+/// must clear what it changed. Replay keeps one.
+struct WorldWindingMemo {
+  std::vector<std::uint8_t> once;  ///< by vertex slot (missing: 0)
+  /// once[v], or false beyond the array.
+  bool known(VId v) const {
+    return v >= 0 && static_cast<std::size_t>(v) < once.size() && once[v] != 0;
+  }
+  /// Sets once[v] (growing the array as needed).
+  void set(VId v, bool on) {
+    if (v < 0) return;
+    if (static_cast<std::size_t>(v) >= once.size()) {
+      if (!on) return;
+      once.resize(static_cast<std::size_t>(v) + 1, 0);
+    }
+    once[static_cast<std::size_t>(v)] = on;
+  }
+  /// Forgets everything.
+  void clear() { once.clear(); }
+};
+
 /// What a check looks at, and how it reports.
 struct CheckOptions {
   /// Check I2 (and I3's star injectivity) in world space.
@@ -79,6 +104,10 @@ struct CheckOptions {
   /// it when the operation's region lies in the star of one vertex and keeps its boundary
   /// (see check_operation).
   bool material_valid_before = false;
+  /// check_operation only: what is known about world windings before the operation; kept
+  /// right for the mesh after (see WorldWindingMemo). With the material certificate it
+  /// certifies the world windings too (see check_operation). Null: not used.
+  WorldWindingMemo* world_memo = nullptr;
   /// How messages name element slot e (default: its number). `revmesh check` names an
   /// element as its file does, replay by its vertices as the trace does; with
   /// element_name_shows_vertices the name already lists the vertices, so messages do not
@@ -161,9 +190,10 @@ template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt = {});
 
 /// For tests: while on, every check that check_operation certifies instead of computing
-/// (the material winding; with it the topology of the touched stars) is computed as
-/// well, and a certified verdict that the computation contradicts throws
-/// std::logic_error. Off by default; the property tests and the trace corpus turn it on.
+/// (the material winding; with it the topology of the touched stars; the world windings
+/// with a WorldWindingMemo) is computed as well, and a certified verdict that the computation
+/// contradicts throws std::logic_error. Off by default; the property tests and the trace corpus
+/// turn it on.
 void set_certificate_audit(bool on);
 
 /// True iff all the points lie on one line (D = 2) or one plane (D = 3), decided exactly

@@ -624,16 +624,21 @@ void name_by_vertices(CheckOptions& copt, const Mesh<D>& m) {
 // Judges an applied line; returns the failure or an ok result.
 template <int D>
 ReplayLine judge_line(const Mesh<D>& m, const TraceLine<D>& t, std::size_t mark,
-                      const std::vector<VId>& died, const ReplayOptions& opt) {
+                      const std::vector<VId>& died, const ReplayOptions& opt,
+                      WorldWindingMemo& memo) {
   for (const auto& nv : t.new_vertices)
     if (m.incident(nv.id).empty())
       return trace_failure("isolated_new_vertex", {nv.id},
                            "new vertex " + std::to_string(nv.id) + " is in no element");
+  // A deformation is not checked, and may change any world star: forget them all.
+  if (t.op == "deform") memo.clear();
   if (t.op != "deform") {
     CheckOptions copt;
     copt.max_examples = opt.max_examples;
     // Every line so far was checked, and the start too (in material space).
     copt.material_valid_before = opt.check_start;
+    // What the lines so far established about world windings (see check_operation).
+    copt.world_memo = &memo;
     name_by_vertices(copt, m);
     const CheckReport rep = check_operation(m, footprint_since(m, mark), copt);
     if (!rep.ok()) {
@@ -657,7 +662,8 @@ ReplayLine judge_line(const Mesh<D>& m, const TraceLine<D>& t, std::size_t mark,
 // Judges one line; `observe` (if set) sees the verdict with the line still applied.
 template <int D>
 ReplayLine replay_line(Mesh<D>& m, const std::string& text, std::size_t line,
-                       const ReplayOptions& opt, const ReplayObserver<D>& observe) {
+                       const ReplayOptions& opt, const ReplayObserver<D>& observe,
+                       WorldWindingMemo& memo) {
   const std::size_t mark = m.mark();
   auto verdict = [&](ReplayLine r, const std::string& op) {
     r.op = op;
@@ -693,11 +699,12 @@ ReplayLine replay_line(Mesh<D>& m, const std::string& text, std::size_t line,
           std::any_of(t.remove.begin(), t.remove.end(),
                       [&](const Simplex<D>& s) { return holds<D>(s, nv.id); }))
         died.push_back(nv.id);
-    bad = judge_line(m, t, mark, died, opt);
+    bad = judge_line(m, t, mark, died, opt, memo);
     if (bad->ok) return verdict(*bad, t.op);
   }
   const ReplayLine r = verdict(*bad, t.op);
-  m.undo_to(mark);  // a failing line leaves no trace
+  m.undo_to(mark);  // a failing line leaves no trace (and ends the replay: the memo is
+                    // not read again)
   return r;
 }
 
@@ -770,20 +777,27 @@ ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt,
       return fail(r);
     }
   }
-  const Mesh<D> start = m;
+  // Only a reverse replay needs the start and the history. Without it, the journal is
+  // emptied after every valid line (if it was empty to begin with: a caller's own
+  // history before the replay stays undoable), so that it does not grow with the trace.
+  std::optional<Mesh<D>> start;
+  if (opt.reverse) start = m;
   const std::size_t start_mark = m.mark();
+  const bool keep_history = opt.reverse || start_mark != 0;
+  WorldWindingMemo memo;
   while (pending || next_line()) {
     pending = false;
-    rep.results.push_back(replay_line(m, text, rep.lines_read, opt, observe));
+    rep.results.push_back(replay_line(m, text, rep.lines_read, opt, observe, memo));
     if (!rep.results.back().ok) {
       rep.first_failure = rep.results.size() - 1;
       break;
     }
+    if (!keep_history) m.clear_journal();
   }
   if (opt.reverse) {
     m.undo_to(start_mark);
     rep.reversed = true;
-    rep.restore_difference = m.first_difference(start);
+    rep.restore_difference = m.first_difference(*start);
     rep.restored = rep.restore_difference.empty();
   }
   return rep;

@@ -134,7 +134,9 @@ struct ReplayReport {
 /// Each line is applied through m's journaled mutators and judged by check_operation()
 /// (I1, I2, I3 locally, I4) and by the shape its op name promises; the first failing line
 /// is undone and ends the replay. Replay uses no remesher code: it judges a trace
-/// without the code that wrote it.
+/// without the code that wrote it. The lines stay in m's journal with reverse, or if the
+/// journal was not empty at the start; otherwise it is emptied after each valid line
+/// (a long trace would otherwise keep its whole history).
 template <int D>
 ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt = {});
 

@@ -399,6 +399,80 @@ TEST(Checker, CertificateAuditComputesWhatWasCertified) {
   set_certificate_audit(false);
 }
 
+// A ten-gon around vertex 0, regular in material space; in world space the same ten
+// triangles, each 72 degrees wide, wrap twice around vertex 0 (all positive).
+Mesh<2> twice_wound_decagon() {
+  std::vector<Point<2>> world{{0, 0}}, material{{0, 0}};
+  const double pi = std::acos(-1.0);
+  for (int k = 0; k < 10; ++k) {
+    const double r = k < 5 ? 1.0 : 1.5;
+    world.push_back({r * std::cos(2 * pi * k / 5), r * std::sin(2 * pi * k / 5)});
+    material.push_back({std::cos(2 * pi * k / 10), std::sin(2 * pi * k / 10)});
+  }
+  std::vector<Simplex<2>> els;
+  for (int k = 1; k <= 10; ++k) els.push_back({0, k, k % 10 + 1});
+  return Mesh<2>::from_soup(world, material, els);
+}
+
+TEST(Checker, WorldWindingMemoCertifiesAndIsAudited) {
+  auto m = twice_wound_decagon();
+  ASSERT_TRUE(check_mesh(m).has("star_not_injective_world")) << check_mesh(m).summary();
+  // Flip the edge 0-3: (0 2 3) (0 3 4) become (2 3 4) (0 2 4), positive in both spaces.
+  const auto mark = m.mark();
+  m.remove_element(1);
+  m.remove_element(2);
+  m.add_element({2, 3, 4});
+  m.add_element({0, 2, 4});
+  const auto fp = footprint_since(m, mark);
+  CheckOptions opt;
+  opt.material_valid_before = true;
+  // Without a memo the world winding is computed: twice.
+  EXPECT_TRUE(check_operation(m, fp, opt).has("star_not_injective_world"));
+  // With one that knows nothing, the same, and vertex 0 stays unknown.
+  WorldWindingMemo memo;
+  opt.world_memo = &memo;
+  EXPECT_TRUE(check_operation(m, fp, opt).has("star_not_injective_world"));
+  EXPECT_FALSE(memo.known(0));
+  // A memo that (falsely) says the star of 0 wound once before: the winding is certified,
+  // not computed, so the check believes it; the audit computes it and objects.
+  memo.set(0, true);
+  EXPECT_TRUE(check_operation(m, fp, opt).ok());
+  memo.set(0, true);
+  set_certificate_audit(true);
+  EXPECT_THROW(check_operation(m, fp, opt), std::logic_error);
+  set_certificate_audit(false);
+}
+
+TEST(Checker, WorldWindingMemoIsKeptForTheMeshAfter) {
+  // The decagon regular in both spaces: every star winds once.
+  auto m = twice_wound_decagon();
+  for (VId v = 0; v < m.vertex_slots(); ++v) m.set_world(v, m.material(v));
+  m.clear_journal();
+  WorldWindingMemo memo;
+  CheckOptions opt;
+  opt.material_valid_before = true;
+  opt.world_memo = &memo;
+  auto flip = [&](const Simplex<2>& a, const Simplex<2>& b, const Simplex<2>& c,
+                  const Simplex<2>& d) {
+    const auto mark = m.mark();
+    m.remove_element(m.find_element(a));
+    m.remove_element(m.find_element(b));
+    m.add_element(c);
+    m.add_element(d);
+    return check_operation(m, footprint_since(m, mark), opt);
+  };
+  // Computed the first time (nothing known): vertex 0 winds once, and the memo says so;
+  // the boundary vertices stay unknown.
+  EXPECT_TRUE(flip({0, 2, 3}, {0, 3, 4}, {2, 3, 4}, {0, 2, 4}).ok());
+  EXPECT_TRUE(memo.known(0));
+  EXPECT_FALSE(memo.known(3));
+  // The second flip is certified from the memo (the audit agrees), and it still holds.
+  set_certificate_audit(true);
+  EXPECT_TRUE(flip({0, 5, 6}, {0, 6, 7}, {5, 6, 7}, {0, 5, 7}).ok());
+  set_certificate_audit(false);
+  EXPECT_TRUE(memo.known(0));
+}
+
 TEST(Checker, AnInputMeshWithIsolatedVerticesIsValid) {
   auto m = fixtures::make<3>({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {5, 5, 5}, {-1, 2, 3}},
                              {{0, 1, 2, 3}});

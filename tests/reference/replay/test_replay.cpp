@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -87,6 +88,39 @@ const char* kFlipSequence = R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0
 }  // namespace
 
 // ---- 2D -----------------------------------------------------------------------------
+
+// Replay remembers which world stars wind once (check_operation's world certificate);
+// a deformation line, which is not checked, must make it forget. Here the decagon's
+// deformation wraps the star of vertex 0 twice around it (every triangle positive), and
+// the flip after it must be judged on that star, not certified from before.
+TEST(Replay, ADeformationLineForgetsTheWorldWindings) {
+  std::vector<Point<2>> pts{{0, 0}};
+  const double pi = std::acos(-1.0);
+  for (int k = 0; k < 10; ++k)
+    pts.push_back({std::cos(2 * pi * k / 10), std::sin(2 * pi * k / 10)});
+  std::vector<Simplex<2>> els;
+  for (int k = 1; k <= 10; ++k) els.push_back({0, k, k % 10 + 1});
+  const Mesh<2> m = fixtures::make<2>(pts, els);
+  auto num = [](double x) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", x);
+    return std::string(b);
+  };
+  std::string moved;
+  for (int k = 0; k < 10; ++k) {
+    const double r = k < 5 ? 1.0 : 1.5;
+    moved += std::string(k ? "," : "") + "{\"id\":" + std::to_string(k + 1) + ",\"world\":[" +
+             num(r * std::cos(2 * pi * k / 5)) + "," + num(r * std::sin(2 * pi * k / 5)) + "]}";
+  }
+  const std::string first = R"({"op":"flip","remove":[[0,2,3],[0,3,4]],"add":[[2,3,4],[0,2,4]]})";
+  const std::string deform = R"({"op":"deform","remove":[],"add":[],"moved":[)" + moved + "]}";
+  const std::string second = R"({"op":"flip","remove":[[0,5,6],[0,6,7]],"add":[[5,6,7],[0,5,7]]})";
+  EXPECT_TRUE(replay_text(m, first + "\n" + second + "\n").ok());
+  const ReplayReport r = replay_text(m, first + "\n" + deform + "\n" + second + "\n");
+  ASSERT_TRUE(r.failure());
+  EXPECT_EQ(r.failure()->line, 3u);
+  EXPECT_EQ(r.failure()->kind, "star_not_injective_world") << r.failure()->message;
+}
 
 TEST(Replay2D, ValidFlipSequence) {
   const Mesh<2> m = two_squares();
