@@ -199,6 +199,11 @@ class RejectionMemory {
   void tick() { ++clock_; }
   /// The table's size in entries (at most kMaxSlots).
   std::size_t slots() const { return table_.size(); }
+  /// The table's largest size in entries (1.3 MB). A rejection forgotten for want of room
+  /// is only tried again, and rejected again: the work grows a little, the result stays
+  /// the same. (Without a cap the table grew with the step's rejections: 10 MB, a third
+  /// of the heap, on a 144,000-tet bar.)
+  static constexpr std::size_t kMaxSlots = std::size_t{1} << 15;
 
  private:
   // 40 bytes (the key flattened, so that op and reason share one word's padding): the
@@ -212,14 +217,6 @@ class RejectionMemory {
     bool holds(const Key& k) const { return op == k.op && v == k.v; }
   };
 
- public:
-  // The table's largest size (1.3 MB). A rejection forgotten for want of room is only
-  // tried again, and rejected again: the work grows a little, the result stays the same.
-  // Without a cap the table grew with the step's rejections: 10 MB, a third of the heap,
-  // on a 144,000-tet bar.
-  static constexpr std::size_t kMaxSlots = std::size_t{1} << 15;
-
- private:
   static std::size_t hash(const Key& k);
   bool recallable(const Entry& e) const;
   void insert(const Entry& e);
