@@ -232,13 +232,22 @@ def replay(b):
                     "--quiet", "--trace", trace, "--out", out], capture_output=True)
     lines = sum(1 for _ in open(trace))
     size = os.path.getsize(trace)
-    print("| direction | lines | MB | CPU s | lines / s | exit |")
+    # A replay takes well under a second, and one sample on a shared VM can be a quarter
+    # off: the median of five, with the range.
+    print("| direction | lines | MB | CPU s (median of 5; range) | lines / s | exit |")
     print("|---|---|---|---|---|---|")
     for flags, name in [([], "forward"), (["--reverse"], "forward + reverse")]:
-        code, cpu, rss, wall, err = timed([b.revmesh, "replay", "--mesh", mesh, "--trace",
-                                           trace] + flags)
-        print(f"| {name} | {fmt_int(lines)} | {size / 1e6:.1f} | {cpu:.2f} | "
-              f"{lines / max(cpu, 1e-9):,.0f} | {code} |", flush=True)
+        cpus, codes = [], set()
+        for _ in range(5):
+            code, cpu, rss, wall, err = timed([b.revmesh, "replay", "--mesh", mesh, "--trace",
+                                               trace] + flags)
+            cpus.append(cpu)
+            codes.add(code)
+        cpus.sort()
+        med = cpus[2]
+        print(f"| {name} | {fmt_int(lines)} | {size / 1e6:.1f} | {med:.2f} ({cpus[0]:.2f}–"
+              f"{cpus[-1]:.2f}) | {lines / max(med, 1e-9):,.0f} | "
+              f"{','.join(str(c) for c in sorted(codes))} |", flush=True)
 
 
 def big(b):
