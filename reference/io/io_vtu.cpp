@@ -819,29 +819,6 @@ void put_u64(std::string& s, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) s += static_cast<char>((v >> (8 * i)) & 0xff);
 }
 
-// The content of a zlib-compressed binary DataArray (little-endian bytes already laid out
-// in raw): the block header, then the compressed blocks, each base64-encoded as one text.
-void append_zlib(std::string& s, const std::string& raw) {
-  const std::size_t bs = 32768;
-  const std::size_t nb = (raw.size() + bs - 1) / bs;
-  std::string header, body;
-  put_u64(header, nb);
-  put_u64(header, bs);
-  put_u64(header, nb == 0 ? 0 : raw.size() - (nb - 1) * bs);
-  std::vector<unsigned char> tmp(compressBound(bs));
-  for (std::size_t b = 0; b < nb; ++b) {
-    std::size_t n = std::min(bs, raw.size() - b * bs);
-    uLongf len = static_cast<uLongf>(tmp.size());
-    int rc = ::compress2(tmp.data(), &len, reinterpret_cast<const Bytef*>(raw.data() + b * bs),
-                         static_cast<uLong>(n), Z_DEFAULT_COMPRESSION);
-    if (rc != Z_OK) throw IoError("zlib compression failed");
-    put_u64(header, len);
-    body.append(reinterpret_cast<const char*>(tmp.data()), len);
-  }
-  append_base64(s, reinterpret_cast<const unsigned char*>(header.data()), header.size());
-  append_base64(s, reinterpret_cast<const unsigned char*>(body.data()), body.size());
-}
-
 template <class T>
 void raw_append(std::string& raw, T v) {
   char b[sizeof(T)];
@@ -877,6 +854,41 @@ class Base64Stream {
   unsigned char pending_[3 * 4096];  // a multiple of 3
   std::size_t size_ = 0;
 };
+
+// The content of a zlib-compressed binary DataArray of n values: the block header, then
+// the compressed blocks, each base64-encoded as one text. The values are laid out and
+// compressed one block at a time, so no copy of the whole array is made; only the
+// compressed blocks are kept until the header (which lists their sizes) is written.
+template <class T, class F>
+void append_zlib(TextSink& out, std::size_t n, F value) {
+  const std::size_t bs = 32768;  // a multiple of every sizeof(T)
+  const std::size_t total = n * sizeof(T);
+  const std::size_t nb = (total + bs - 1) / bs;
+  std::string header, body, block;
+  put_u64(header, nb);
+  put_u64(header, bs);
+  put_u64(header, nb == 0 ? 0 : total - (nb - 1) * bs);
+  std::vector<unsigned char> tmp(compressBound(bs));
+  block.reserve(bs);
+  std::size_t i = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    block.clear();
+    const std::size_t want = std::min(bs, total - b * bs);
+    while (block.size() < want) raw_append<T>(block, value(i++));
+    uLongf len = static_cast<uLongf>(tmp.size());
+    int rc = ::compress2(tmp.data(), &len, reinterpret_cast<const Bytef*>(block.data()),
+                         static_cast<uLong>(want), Z_DEFAULT_COMPRESSION);
+    if (rc != Z_OK) throw IoError("zlib compression failed");
+    put_u64(header, len);
+    body.append(reinterpret_cast<const char*>(tmp.data()), len);
+  }
+  Base64Stream head(out);
+  head.put(reinterpret_cast<const unsigned char*>(header.data()), header.size());
+  head.finish();
+  Base64Stream data(out);
+  data.put(reinterpret_cast<const unsigned char*>(body.data()), body.size());
+  data.finish();
+}
 
 // One DataArray element. values() yields the ith value as double, int64 or uint8.
 template <class T, class F>
@@ -924,12 +936,9 @@ void data_array(TextSink& out, const char* type, const char* name, int comps, st
     b64.finish();
     out.buf += '\n';
   } else {
-    std::string raw;
-    raw.reserve(n * sizeof(T));
-    for (std::size_t i = 0; i < n; ++i) raw_append<T>(raw, value(i));
     s += "          ";
-    append_zlib(s, raw);
-    s += '\n';
+    append_zlib<T>(out, n, value);
+    out.buf += '\n';
   }
   out.buf += "        </DataArray>\n";
   out.maybe_drain();

@@ -216,6 +216,9 @@ void Mesh<D>::unlink(EId e) {
     auto& list = incident_[s[i]];
     auto it = std::lower_bound(list.begin(), list.end(), e);
     if (it != list.end() && *it == e) list.erase(it);
+    // A list that shrank to a quarter of its room gives the rest back (a contraction
+    // grows the kept vertex's list, later operations shrink it again).
+    if (list.capacity() >= 32 && 4 * list.size() <= list.capacity()) list.shrink_to_fit();
   }
   for (int i = 0; i < kVerts; ++i) {
     const Facet<D> f = facet(e, i);
@@ -345,6 +348,7 @@ VId Mesh<D>::add_vertex_at(VId id, const Point<D>& w, const Point<D>& m) {
 template <int D>
 void Mesh<D>::remove_vertex(VId v) {
   if (!incident_[v].empty()) throw std::logic_error("remove_vertex: vertex still in use");
+  std::vector<EId>().swap(incident_[v]);  // a dead vertex holds no room for a list
   double data[2 * D];
   for (int k = 0; k < D; ++k) data[k] = world_[v][k], data[D + k] = material_[v][k];
   journal_.push(RecordKind::remove_vertex, v, data, 2 * D);
