@@ -347,6 +347,9 @@ AtomicFile::AtomicFile(const std::string& path)
     : path_(path), tmp_(path + ".tmp." + std::to_string(static_cast<long>(::getpid()))) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd_ < 0) fail("create", errno);
+  // The writers drain at kChunk and append far less than a sixteenth of it at a time:
+  // with this room the buffer never grows (growing, it doubled to 2 MB).
+  buf.reserve(kChunk + kChunk / 16);
 }
 
 AtomicFile::~AtomicFile() {
