@@ -98,13 +98,12 @@ std::string element_text(const CheckOptions& opt, EId e) {
   return opt.element_name ? opt.element_name(e) : std::to_string(e);
 }
 
-// Grows a per-slot array to n entries of 0, with an eighth to spare rather than the
-// doubling of resize(): these arrays follow the mesh's element slots, which grow by
-// one at a time.
+// Grows a per-slot array to n entries of 0, as the mesh grows its own (an eighth to
+// spare, not resize()'s doubling): these arrays follow the element slots, one at a time.
 template <class T>
 void grow_to(std::vector<T>& v, std::size_t n) {
   if (v.size() >= n) return;
-  if (v.capacity() < n) v.reserve(n + n / 8);
+  detail::make_room(v, n);
   v.resize(n, 0);
 }
 
@@ -833,8 +832,8 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
   verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
   OrientationMemo<D> world_memo(m, Space::world), material_memo(m, Space::material);
   const Memos<D> memos{&world_memo, &material_memo};
-  if (topology_known && world_known) {
-    // Certified: nothing to compute (the memo stands, see above).
+  if (world_known) {
+    // Certified (with the topology): nothing to compute, the memo stands (see above).
   } else if (topology_known) {
     for (VId v : verts) check_winding<D>(m, v, opt, r, false, memos);
   } else {
@@ -1110,7 +1109,8 @@ bool closed_on_each_plane(const std::vector<SignedFacet<D>>& facets) {
 // both premises: a common vertex u of the region whose world star was all positive and
 // wound once (its cones at u do not overlap, so the region, inside that star, is
 // embedded), and every touched interior vertex wound once before. Then each still winds
-// once. Only for operations that move and create no vertex (the flips and removals).
+// once. Only for operations that move and create no vertex (the flips and removals, and a
+// contraction whose kept vertex stays where it is).
 template <int D>
 bool world_certified(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt,
                      const CheckReport& r, const std::vector<VId>& common,

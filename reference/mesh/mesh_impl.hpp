@@ -19,12 +19,13 @@ bool contains_all(const Simplex<D>& s, const VId* vs, int n) {
   }
   return held == n;
 }
-// Room for one more entry in v: a full vector grows by an eighth, not twice its size. A
-// mesh that gains a few elements or vertices over its input (the first insertions of a
-// run) then does not carry twice its arrays.
+// Room for n entries in v: a vector too small grows to an eighth more than n, not to
+// twice its size. A mesh that gains a few elements or vertices over its input (the first
+// insertions of a run) then does not carry twice its arrays; nor do the arrays that
+// follow its slots (the checker's memos).
 template <class T>
-void make_room(std::vector<T>& v) {
-  if (v.size() == v.capacity()) v.reserve(v.size() + v.size() / 8 + 16);
+void make_room(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 8 + 16);
 }
 inline bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -265,8 +266,8 @@ EId Mesh<D>::add_element(const Simplex<D>& s) {
   bool appended = free_elements_.empty();
   if (appended) {
     e = element_slots();
-    detail::make_room(elements_);
-    detail::make_room(adjacency_);
+    detail::make_room(elements_, elements_.size() + 1);
+    detail::make_room(adjacency_, adjacency_.size() + 1);
     elements_.push_back(s);
     adjacency_.push_back({});
     adjacency_.back().fill(kNone);
@@ -292,10 +293,11 @@ void Mesh<D>::remove_element(EId e) {
 
 template <int D>
 void Mesh<D>::grow_vertex_arrays() {
-  detail::make_room(world_);
-  detail::make_room(material_);
-  detail::make_room(vertex_alive_);
-  detail::make_room(incident_);
+  const std::size_t n = world_.size() + 1;
+  detail::make_room(world_, n);
+  detail::make_room(material_, n);
+  detail::make_room(vertex_alive_, n);
+  detail::make_room(incident_, n);
 }
 
 template <int D>

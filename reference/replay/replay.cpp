@@ -630,9 +630,9 @@ ReplayLine judge_line(const Mesh<D>& m, const TraceLine<D>& t, std::size_t mark,
     if (m.incident(nv.id).empty())
       return trace_failure("isolated_new_vertex", {nv.id},
                            "new vertex " + std::to_string(nv.id) + " is in no element");
-  // A deformation is not checked, and may change any world star: forget them all.
-  if (t.op == "deform") memo.clear();
-  if (t.op != "deform") {
+  if (t.op == "deform") {
+    memo.clear();  // a deformation is not checked, and may change any world star
+  } else {
     CheckOptions copt;
     copt.max_examples = opt.max_examples;
     // Every line so far was checked, and the start too (in material space).

@@ -466,7 +466,8 @@ TEST(Checker, WorldWindingMemoIsKeptForTheMeshAfter) {
   EXPECT_TRUE(flip({0, 2, 3}, {0, 3, 4}, {2, 3, 4}, {0, 2, 4}).ok());
   EXPECT_TRUE(memo.known(0));
   EXPECT_FALSE(memo.known(3));
-  // The second flip is certified from the memo (the audit agrees), and it still holds.
+  // The second flip finds vertex 0 marked (so it is certified, and the audit computes it
+  // too), and the mark still holds after it.
   set_certificate_audit(true);
   EXPECT_TRUE(flip({0, 5, 6}, {0, 6, 7}, {5, 6, 7}, {0, 5, 7}).ok());
   set_certificate_audit(false);
