@@ -174,6 +174,11 @@ class OrientationMemo {
     return st_.sign[e];
   }
   Space space() const { return sp_; }
+  // Gives back the per-slot arrays of this thread's memos (none may be alive).
+  static void release() {
+    storage(Space::world) = Storage{};
+    storage(Space::material) = Storage{};
+  }
 
  private:
   struct Storage {
@@ -758,7 +763,8 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
       if (!world_known || !m.vertex_alive(v)) opt.world_memo->set(v, false);
     for (VId v : stars_moved) opt.world_memo->set(v, false);
   }
-  std::vector<EId> es;
+  thread_local std::vector<EId> es;  // scratch: no allocation per operation
+  es.clear();
   for (EId e : elements)
     if (m.element_alive(e)) es.push_back(e);
   std::sort(es.begin(), es.end());
@@ -787,8 +793,9 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
     for (int i = 0; i <= D; ++i) {
       const Facet<D> f = m.facet(e, i);
       const int n_holders = n_held[i];
-      const std::vector<EId> holders(held[i], held[i] + std::min(n_holders, 8));
-      if (std::find(holders.begin(), holders.end(), e) == holders.end()) {
+      const EId* const holders = held[i];  // the first min(n_holders, 8) of them
+      const EId* const holders_end = holders + std::min(n_holders, 8);
+      if (std::find(holders, holders_end, e) == holders_end) {
         Violation v{Invariant::data_structure,
                     "incidence",
                     {e},
@@ -801,7 +808,7 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
         report_facet_group<D>(r, opt, f, m.elements_containing(f.data(), D));
         continue;
       }
-      const EId other = holders.size() == 2 ? (holders[0] == e ? holders[1] : holders[0]) : kNone;
+      const EId other = n_holders == 2 ? (holders[0] == e ? holders[1] : holders[0]) : kNone;
       if (m.neighbor(e, i) != other) {
         Violation v{Invariant::data_structure,
                     "adjacency",
@@ -861,6 +868,11 @@ CheckReport check_region(const Mesh<D>& m, const std::vector<EId>& elements,
 
 void set_certificate_audit(bool on) {
   g_certificate_audit = on;
+}
+
+void release_check_memory() {
+  OrientationMemo<2>::release();
+  OrientationMemo<3>::release();
 }
 
 template <int D>

@@ -196,6 +196,11 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
 /// turn it on.
 void set_certificate_audit(bool on);
 
+/// Gives back the memory the checks keep between calls on this thread (the exact
+/// orientations they remember, an array as long as the largest mesh checked); the next
+/// check grows it again. A run calls it before writing its final mesh.
+void release_check_memory();
+
 /// True iff all the points lie on one line (D = 2) or one plane (D = 3), decided exactly
 /// (true for at most D points, or when all coincide).
 template <int D>

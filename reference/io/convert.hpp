@@ -34,6 +34,11 @@ template <int D>
 io::RawMesh to_raw(const Mesh<D>& m, bool with_material) {
   io::RawMesh raw;
   raw.dim = D;
+  // Sized once (the final frame of a large run is written while the mesh is in memory).
+  const auto nv = static_cast<std::size_t>(m.num_vertices());
+  raw.world.reserve(D * nv);
+  if (with_material) raw.material.reserve(D * nv);
+  raw.cells.reserve((D + 1) * static_cast<std::size_t>(m.num_elements()));
   std::vector<VId> index(m.vertex_slots(), kNone);
   for (VId v = 0; v < m.vertex_slots(); ++v) {
     if (!m.vertex_alive(v)) continue;

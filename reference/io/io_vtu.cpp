@@ -548,23 +548,35 @@ class VtuReader {
     if (!by_block) sink(std::string_view(out), 0);
   }
 
-  // Reads an array of count values, as doubles or integers (ints out of int64: -1).
+  // An array of count values, as doubles or integers (ints out of int64: -1).
   template <class T>
   std::vector<T> values(const ArrayInfo& a, std::size_t count) const {
+    std::vector<T> out;
+    each_value<T>(
+        a, count, [&](std::size_t n) { out.reserve(n); },
+        [&](std::size_t, T v) { out.push_back(v); });
+    return out;
+  }
+
+  // Reads an array of count values, as doubles or integers (ints out of int64: -1), and hands
+  // them to put(i, value) for i = 0, 1, ..., count - 1, in order. Before the first value,
+  // start(n) is told how many values the text surely holds (at most count): room to reserve.
+  // (build() checks connectivity value by value, so that it is never held as int64.)
+  template <class T, class Start, class Put>
+  void each_value(const ArrayInfo& a, std::size_t count, Start&& start, Put&& put) const {
     DType dt = dtype_of(attr(a.node, "type"));
     if (dt == DType::bad) fail_array(a, "unknown type '" + printable(attr(a.node, "type")) + "'");
     std::string_view fmt = attr(a.node, "format");
-    std::vector<T> out;
     if (fmt == "ascii") {
       std::string holder;
       std::string_view text = joined_text(a, holder);
-      out.reserve(std::min(count, text.size() / 2 + 1));
-      std::size_t p = 0;
-      while (out.size() < count) {
+      start(std::min(count, text.size() / 2 + 1));
+      std::size_t p = 0, done = 0;
+      for (; done < count; ++done) {
         while (p < text.size() && xml_space(text[p])) ++p;
         if (p >= text.size())
-          fail_array(a, "holds " + std::to_string(out.size()) + " values, expected " +
-                            std::to_string(count));
+          fail_array(
+              a, "holds " + std::to_string(done) + " values, expected " + std::to_string(count));
         std::size_t s = p;
         while (p < text.size() && !xml_space(text[p])) ++p;
         std::string_view tok(text.data() + s, p - s);
@@ -576,25 +588,26 @@ class VtuReader {
                       "NaN or infinite value '" + printable(tok) + "'");
           if (st != NumStatus::ok)
             fail_line(file_, text_line(a, text, s), "invalid number '" + printable(tok) + "'");
-          out.push_back(v);
+          put(done, v);
         } else {
           std::int64_t v = 0;
           if (parse_int64(tok, v) != NumStatus::ok)
             fail_line(file_, text_line(a, text, s), "invalid integer '" + printable(tok) + "'");
-          out.push_back(v);
+          put(done, v);
         }
       }
       while (p < text.size() && xml_space(text[p])) ++p;
       if (p < text.size())
         fail_array(a, "holds more than the expected " + std::to_string(count) + " values");
-      return out;
+      return;
     }
     const std::size_t es = size_of(dt);
     if (count > (std::size_t(1) << 40) / es) fail_array(a, "too large");
     const std::size_t nbytes = count * es;
     const bool le = info_.little_endian;
+    bool started = false;
     auto sink = [&](std::string_view bytes, std::size_t offset) {
-      if (out.size() != count) out.resize(count);  // the data is there: see decode_binary
+      if (!started) start(count), started = true;  // the data is there: see decode_binary
       const std::size_t first = offset / es;
       for (std::size_t k = 0; k < bytes.size() / es; ++k) {
         const std::size_t i = first + k;
@@ -652,7 +665,7 @@ class VtuReader {
         if constexpr (std::is_same_v<T, double>)
           if (!std::isfinite(v))
             fail_array(a, "NaN or infinite value at index " + std::to_string(i));
-        out[i] = v;
+        put(i, v);
       }
     };
     if (fmt == "binary") {
@@ -678,7 +691,6 @@ class VtuReader {
     } else {
       fail_array(a, "unknown format '" + printable(fmt) + "'");
     }
-    return out;
   }
 
   std::int64_t components(const ArrayInfo& a) const {
@@ -708,8 +720,6 @@ class VtuReader {
     std::int64_t nconn = nc ? off.back() : 0;
     if (nconn < 0 || nconn > 16 * kMaxCount)
       fail_array(*offs, "invalid last offset " + std::to_string(nconn));
-    std::vector<std::int64_t> cv = values<std::int64_t>(*conn, static_cast<std::size_t>(nconn));
-
     std::vector<double> mat;
     if (const ArrayInfo* ma = find("PointData", "material", false)) {
       std::int64_t k = components(*ma);
@@ -726,48 +736,50 @@ class VtuReader {
       }
     }
 
-    std::vector<std::int32_t> tris, tets;
-    CellNames names;  // cell indices, as ParaView numbers cells
-    {
-      // Sized once: the largest arrays of the reading, grown by doubling they took twice.
-      std::size_t ntets = 0, ntris = 0;
-      for (std::int64_t type : ty) ntets += type == 10, ntris += type == 5;
-      tets.reserve(4 * ntets);
-      names.tets.reserve(ntets);
-      tris.reserve(3 * ntris);
-      names.tris.reserve(ntris);
-    }
-    std::int64_t start = 0;
+    auto bad = [&](std::size_t c, const std::string& msg) {
+      fail_file(file_, "element " + std::to_string(c) + ": " + msg);
+    };
+    // The cells' shapes first, then their vertex ids, checked and stored one by one as they
+    // are decoded: the connectivity is never held as int64 (on a large mesh that copy was
+    // the largest allocation of the whole run).
+    std::size_t ntets = 0, ntris = 0;
     for (std::size_t c = 0; c < nc; ++c) {
-      std::int64_t end = off[c];
-      auto bad = [&](const std::string& msg) {
-        fail_file(file_, "element " + std::to_string(c) + ": " + msg);
-      };
-      if (end < start || end > nconn) bad("invalid offset " + std::to_string(end));
-      std::int64_t n = end - start, type = ty[c];
-      std::vector<std::int32_t>* out = nullptr;
+      const std::int64_t begin = c ? off[c - 1] : 0, end = off[c], n = end - begin, type = ty[c];
+      if (end < begin || end > nconn) bad(c, "invalid offset " + std::to_string(end));
       if (type == 10) {
-        if (n != 4) bad("tetrahedron with " + std::to_string(n) + " vertices");
-        out = &tets;
+        if (n != 4) bad(c, "tetrahedron with " + std::to_string(n) + " vertices");
+        ++ntets;
       } else if (type == 5) {
-        if (n != 3) bad("triangle with " + std::to_string(n) + " vertices");
-        out = &tris;
+        if (n != 3) bad(c, "triangle with " + std::to_string(n) + " vertices");
+        ++ntris;
       } else if (type < 1 || type > 4) {
-        bad("cell type " + std::to_string(type) +
-            " not supported (5 triangle, 10 tetrahedron; 1-4 skipped)");
+        bad(c, "cell type " + std::to_string(type) +
+                   " not supported (5 triangle, 10 tetrahedron; 1-4 skipped)");
       }
-      if (out) {
-        (out == &tets ? names.tets : names.tris).push_back(static_cast<std::int64_t>(c));
-        for (std::int64_t j = start; j < end; ++j) {
-          std::int64_t id = cv[static_cast<std::size_t>(j)];
-          if (id < 0 || id >= npoints_)
-            bad("vertex id " + std::to_string(id) + " out of range [0, " +
-                std::to_string(npoints_ - 1) + "]");
-          out->push_back(static_cast<std::int32_t>(id));
-        }
-      }
-      start = end;
     }
+    std::vector<std::int32_t> tris, tets;
+    tets.reserve(4 * ntets);
+    tris.reserve(3 * ntris);
+    // Cells are named by their index in the file (as ParaView numbers them); when every cell
+    // is kept, that is its place in the mesh and the names are not stored.
+    CellNames names;
+    const bool named = ntets != nc && ntris != nc;
+    if (named) names.tets.reserve(ntets), names.tris.reserve(ntris);
+    std::size_t c = 0;  // the cell of connectivity entry j: off[c - 1] <= j < off[c]
+    each_value<std::int64_t>(
+        *conn, static_cast<std::size_t>(nconn), [](std::size_t) {},
+        [&](std::size_t j, std::int64_t id) {
+          const auto at = static_cast<std::int64_t>(j);
+          while (off[c] <= at) ++c;
+          std::vector<std::int32_t>* out = ty[c] == 10 ? &tets : ty[c] == 5 ? &tris : nullptr;
+          if (!out) return;
+          if (named && at == (c ? off[c - 1] : 0))
+            (out == &tets ? names.tets : names.tris).push_back(static_cast<std::int64_t>(c));
+          if (id < 0 || id >= npoints_)
+            bad(c, "vertex id " + std::to_string(id) + " out of range [0, " +
+                       std::to_string(npoints_ - 1) + "]");
+          out->push_back(static_cast<std::int32_t>(id));
+        });
     return finish_mesh(file_, std::move(xyz), std::move(mat), std::move(tris), std::move(tets),
                        std::move(names));
   }

@@ -66,10 +66,15 @@ class Journal {
     payload_.resize(records_.back().payload);
     records_.pop_back();
   }
-  /// Drops every record.
+  /// Drops every record (keeping the room they took, for the next ones).
   void clear() {
     records_.clear();
     payload_.clear();
+  }
+  /// Drops every record and gives their room back.
+  void release() {
+    records_ = {};
+    payload_ = {};
   }
 
  private:

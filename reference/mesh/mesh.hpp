@@ -171,6 +171,9 @@ class Mesh {
   /// Drops records (the mesh keeps its state): used when history is not wanted. Marks
   /// taken before can no longer be undone to.
   void clear_journal() { journal_.clear(); }
+  /// The same, and the journal's memory is given back (its room stays otherwise: a run
+  /// that clears it every step reuses it).
+  void release_journal() { journal_.release(); }
 
   /// Bit-for-bit equality of everything, free lists, adjacency and incidence included
   /// (the journal is not compared). Doubles are compared by their bits (so -0.0 != 0.0,

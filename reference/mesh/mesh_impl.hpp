@@ -41,8 +41,17 @@ Mesh<D> Mesh<D>::from_soup(std::vector<Point<D>> world, std::vector<Point<D>> ma
   const std::size_t nv = world.size();
   m.world_ = std::move(world);
   m.material_ = std::move(material);
-  m.vertex_alive_.assign(nv, 1);
   m.elements_ = std::move(elements);
+  // Room from the start for an eighth more vertices and elements (the room every later
+  // growth leaves): the first insertions of a run then find it, where growing would copy
+  // each array while still holding the old one (on a large mesh, that moment was the peak
+  // of the whole run).
+  detail::make_room(m.world_, nv + 1);
+  detail::make_room(m.material_, nv + 1);
+  detail::make_room(m.vertex_alive_, nv + 1);
+  detail::make_room(m.incident_, nv + 1);
+  detail::make_room(m.elements_, m.elements_.size() + 1);
+  m.vertex_alive_.assign(nv, 1);
   m.incident_.resize(nv);
   // Incidence: pushing in id order keeps every list sorted. Count first to allocate once.
   std::vector<std::int32_t> count(nv, 0);
@@ -60,6 +69,7 @@ Mesh<D> Mesh<D>::from_soup(std::vector<Point<D>> world, std::vector<Point<D>> ma
   // found in the incidence list of its vertex with the fewest elements (as link() does),
   // so no list of all facets is built: memory stays at the mesh's own size. Elements with
   // a repeated vertex take no part (see link()).
+  detail::make_room(m.adjacency_, m.elements_.size() + 1);
   m.adjacency_.assign(m.elements_.size(), {});
   for (auto& a : m.adjacency_) a.fill(kNone);
   for (EId e = 0; e < m.element_slots(); ++e) {

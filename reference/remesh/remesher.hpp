@@ -195,6 +195,12 @@ class RejectionMemory {
   void touch(VId v);
   /// A new step: forget every rejection (the deformation moved the world).
   void new_step() { forget_before_ = ++clock_; }
+  /// Forgets every rejection and gives the table's memory back (it grows again if used).
+  void release() {
+    table_ = {};
+    changed_ = {};
+    used_ = 0;
+  }
   /// Committed change: advance the clock (stamps after this are "later").
   void tick() { ++clock_; }
   /// The table's size in entries (at most kMaxSlots).
@@ -403,6 +409,9 @@ class Remesher {
   /// True iff goodness g is bad under the configured threshold.
   bool is_bad_goodness(double g) const;
   const RemeshStats& stats() const { return stats_; }  ///< The counts so far.
+  /// Gives back the memory of the rejection memory (which then remembers nothing): a run
+  /// calls it before writing its final mesh. The remesher stays usable.
+  void release_memory() { memory_.release(); }
   /// Puts back counts taken earlier: the run's step recovery, after undoing a step through
   /// the journal, so that the counts describe the history that was kept.
   void restore_stats(const RemeshStats& s) { stats_ = s; }

@@ -406,6 +406,10 @@ template <int D>
 io::RawMesh Driver<D>::frame_mesh() const {
   io::RawMesh raw = to_raw(m_, true);
   io::RawMesh::Field id{"vertex_id", 1, {}, true}, disp{"displacement", 3, {}};
+  const auto nv = static_cast<std::size_t>(m_.num_vertices());
+  const auto ne = static_cast<std::size_t>(m_.num_elements());
+  id.values.reserve(nv);
+  disp.values.reserve(3 * nv);
   for (VId v = 0; v < m_.vertex_slots(); ++v) {
     if (!m_.vertex_alive(v)) continue;
     id.values.push_back(v);
@@ -414,13 +418,20 @@ io::RawMesh Driver<D>::frame_mesh() const {
   }
   io::RawMesh::Field value{measure_.is_energy() ? "dirichlet_energy" : "quality", 1, {}},
       goodness{"goodness", 1, {}};
+  value.values.reserve(ne);
+  goodness.values.reserve(ne);
   for (EId e = 0; e < m_.element_slots(); ++e)
     if (m_.element_alive(e)) {
       value.values.push_back(measure_.value(m_, e));
       goodness.values.push_back(measure_.goodness_of(value.values.back()));
     }
-  raw.point_fields = {std::move(id), std::move(disp)};
-  raw.cell_fields = {std::move(value), std::move(goodness)};
+  // Moved in one by one (a braced list would copy them).
+  raw.point_fields.reserve(2);
+  raw.point_fields.push_back(std::move(id));
+  raw.point_fields.push_back(std::move(disp));
+  raw.cell_fields.reserve(2);
+  raw.cell_fields.push_back(std::move(value));
+  raw.cell_fields.push_back(std::move(goodness));
   return raw;
 }
 
@@ -536,6 +547,11 @@ RunOutcome Driver<D>::run_steps(RunOutcome out, Clock::time_point t_start) {
     }
   }
   final_ = summarize(m_, measure_);
+  // The remeshing is over: its memory goes before the final mesh is copied out, so that
+  // the copy does not set the run's peak (the history stays if undo will need it).
+  remesher_.release_memory();
+  release_check_memory();
+  if (!o_.undo && !o_.undo_to) m_.release_journal();
   io::write_mesh(o_.out + "/final." + o_.format, frame_mesh());
   if (o_.undo && out.exit_code != kExitBug) {
     m_.undo_to(0);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -491,6 +492,46 @@ TEST(ReadVtu, AsciiHandWritten) {
   EXPECT_EQ(m.world, (std::vector<double>{0, 0, 0, 1, 0, 0, 0, 0.5, 0, 0, 0, 1}));
   EXPECT_EQ(m.cells, (std::vector<std::int32_t>{0, 1, 2, 3}));
   EXPECT_EQ(m.material, (std::vector<double>{0, 0, 0, 2, 0, 0, 0, 2, 0, 0, 0, 0.25}));
+  // The vertex and the line are skipped: the tet keeps its name, cell 2 of the file.
+  EXPECT_EQ(m.cell_names, (std::vector<std::int64_t>{2}));
+}
+
+// The connectivity is judged as it is decoded, cell by cell: ids only in kept cells (a
+// skipped cell's are not looked at), and the error names the cell. Names are stored only
+// when cells were skipped (else a cell's name is its place).
+TEST(ReadVtu, ConnectivityJudgedPerKeptCell) {
+  TmpDir dir;
+  auto with_cells = [](const std::string& conn, const std::string& offsets,
+                       const std::string& types) {
+    std::string s = kVtuAscii;
+    auto put = [&](const std::string& name, const std::string& old, const std::string& now) {
+      const std::string from = "Name=\"" + name + "\" format=\"ascii\">" + old + "<";
+      const std::size_t at = s.find(from);
+      EXPECT_NE(at, std::string::npos) << name;
+      if (at != std::string::npos)
+        s.replace(at, from.size(), "Name=\"" + name + "\" format=\"ascii\">" + now + "<");
+    };
+    put("connectivity", "0 0 1 0 1 2 3", conn);
+    put("offsets", "1 3 7", offsets);
+    put("types", "1 3 10", types);
+    const std::size_t n = 1 + static_cast<std::size_t>(std::count(types.begin(), types.end(), ' '));
+    const std::string cells = "NumberOfCells=\"3\"";
+    s.replace(s.find(cells), cells.size(), "NumberOfCells=\"" + std::to_string(n) + "\"");
+    return s;
+  };
+  // Out-of-range ids in the skipped vertex and line: read as before.
+  RawMesh m = read_mesh(dir.write("a.vtu", with_cells("9 -1 70 0 1 2 3", "1 3 7", "1 3 10")));
+  EXPECT_EQ(m.cells, (std::vector<std::int32_t>{0, 1, 2, 3}));
+  EXPECT_EQ(m.cell_names, (std::vector<std::int64_t>{2}));
+  // One in the tet: its cell is named.
+  expect_error(dir.write("b.vtu", with_cells("0 0 1 0 1 9 3", "1 3 7", "1 3 10")),
+               "element 2: vertex id 9 out of range [0, 3]");
+  // Two tets and nothing skipped: no names stored; the second tet's bad id names it.
+  m = read_mesh(dir.write("c.vtu", with_cells("0 1 2 3 1 0 2 3", "4 8", "10 10")));
+  EXPECT_EQ(m.cells, (std::vector<std::int32_t>{0, 1, 2, 3, 1, 0, 2, 3}));
+  EXPECT_TRUE(m.cell_names.empty());
+  expect_error(dir.write("d.vtu", with_cells("0 1 2 3 1 0 2 -4", "4 8", "10 10")),
+               "element 1: vertex id -4 out of range [0, 3]");
 }
 
 // Appended data: raw with a UInt32 header, and base64 with header and data encoded apart.
