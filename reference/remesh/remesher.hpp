@@ -322,11 +322,19 @@ class Remesher {
   /// Edge flip (2D): the two triangles on a-b become the two on the other diagonal c-d,
   /// if can_flip_edge() and the acceptance rule allow it.
   Reason flip_edge(VId a, VId b);
-  /// Whether `gone` may be merged into `keep` (2D and 3D): keep-gone is an edge, the link
-  /// condition holds (3D: with a ghost vertex at the boundary), and a boundary `gone` lies
-  /// exactly on a straight boundary line (2D) or flat boundary piece / feature edge (3D),
-  /// with keep along it.
-  Reason can_contract_edge(VId keep, VId gone) const;
+  /// Whether `gone` may be merged into `keep` (2D and 3D): contraction_allowed() and
+  /// link_condition().
+  Reason can_contract_edge(VId keep, VId gone) const {
+    const Reason r = contraction_allowed(keep, gone);
+    return r == Reason::ok ? link_condition(keep, gone) : r;
+  }
+  /// can_contract_edge() but the link condition: keep-gone is an edge, and a boundary
+  /// `gone` lies exactly on a straight boundary line (2D) or flat boundary piece / feature
+  /// edge (3D), with keep along it.
+  Reason contraction_allowed(VId keep, VId gone) const;
+  /// The link condition of the edge keep-gone (which must be one): merging them keeps the
+  /// mesh a manifold (3D: with a ghost vertex at the boundary).
+  Reason link_condition(VId keep, VId gone) const;
   /// Whether the contraction could be kept at all (op_contract.cpp), before building it:
   /// what attempt() would refuse of its end states (orientation in both spaces, goodness).
   Reason contraction_outlook(VId keep, VId gone) const;
@@ -456,7 +464,7 @@ class Remesher {
     double worst = -std::numeric_limits<double>::infinity();
   };
   /// Plans smooth_vertex() for v with the star given as simplices (see SmoothingPlan).
-  SmoothingPlan plan_smoothing(VId v, std::vector<Simplex<D>> star) const;
+  SmoothingPlan plan_smoothing(VId v, const std::vector<Simplex<D>>& star) const;
   /// Plans smooth_boundary_vertex() for v, its star as it is.
   SmoothingPlan plan_boundary_smoothing(VId v) const;
   /// The elements of v's star, as simplices.
@@ -532,9 +540,13 @@ Reason Remesher<2>::can_flip_edge(VId a, VId b) const;
 template <>
 Reason Remesher<2>::flip_edge(VId a, VId b);
 template <>
-Reason Remesher<2>::can_contract_edge(VId keep, VId gone) const;
+Reason Remesher<2>::contraction_allowed(VId keep, VId gone) const;
 template <>
-Reason Remesher<3>::can_contract_edge(VId keep, VId gone) const;
+Reason Remesher<3>::contraction_allowed(VId keep, VId gone) const;
+template <>
+Reason Remesher<2>::link_condition(VId keep, VId gone) const;
+template <>
+Reason Remesher<3>::link_condition(VId keep, VId gone) const;
 template <>
 Reason Remesher<2>::insert_vertex(EId t);
 template <>

@@ -15,7 +15,6 @@
 // 1999), so that the contraction cannot glue the boundary onto itself either.
 // Positivity of the re-attached tets in both spaces is judged by attempt().
 #include <algorithm>
-#include <iterator>
 
 #include "invariants/checker.hpp"
 #include "predicates/predicates.hpp"
@@ -45,11 +44,20 @@ void sort_unique(std::vector<T>& v) {
   v.erase(std::unique(v.begin(), v.end()), v.end());
 }
 
+// How many entries two sorted, unique vectors have in common.
 template <class T>
 std::size_t common(const std::vector<T>& x, const std::vector<T>& y) {
-  std::vector<T> out;
-  std::set_intersection(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(out));
-  return out.size();
+  std::size_t n = 0;
+  for (auto i = x.begin(), j = y.begin(); i != x.end() && j != y.end();) {
+    if (*i < *j) {
+      ++i;
+    } else if (*j < *i) {
+      ++j;
+    } else {
+      ++n, ++i, ++j;
+    }
+  }
+  return n;
 }
 
 // The ghost vertex: the mesh's boundary coned to one extra vertex, so that the link
@@ -58,9 +66,11 @@ std::size_t common(const std::vector<T>& x, const std::vector<T>& y) {
 constexpr VId kGhost = -2;
 
 // The link of v, with the ghost: each boundary facet (v, x, y) adds the ghost tet's
-// triangle (x, y, ghost), its edges and the ghost.
-Link vertex_link(const Mesh<3>& m, VId v) {
-  Link l;
+// triangle (x, y, ghost), its edges and the ghost. Into l, whose room is reused.
+void vertex_link(const Mesh<3>& m, VId v, Link& l) {
+  l.vertices.clear();
+  l.edges.clear();
+  l.triangles.clear();
   for (EId e : m.incident(v)) {
     Tri t;
     int k = 0;
@@ -91,21 +101,32 @@ Link vertex_link(const Mesh<3>& m, VId v) {
   sort_unique(l.vertices);
   sort_unique(l.edges);
   sort_unique(l.triangles);
-  return l;
+}
+
+// The tets on the edge keep-gone, into ring.
+void edge_tets(const Mesh<3>& m, VId keep, VId gone, std::vector<EId>& ring) {
+  ring.clear();
+  for (EId e : m.incident(keep))
+    if (m.local_index(e, gone) >= 0) ring.push_back(e);
 }
 
 }  // namespace
 
+// (Scratch below is thread_local, its room reused from call to call: these run for every
+// contraction tried.)
 template <>
-Reason Remesher<3>::can_contract_edge(VId keep, VId gone) const {
+Reason Remesher<3>::contraction_allowed(VId keep, VId gone) const {
   if (keep == gone || !m_.vertex_alive(keep) || !m_.vertex_alive(gone)) return Reason::no_such_edge;
-  const std::vector<EId> ring = m_.elements_around_edge(keep, gone);
+  thread_local std::vector<EId> ring;
+  thread_local std::vector<const double*> world, material;
+  edge_tets(m_, keep, gone, ring);
   if (ring.empty()) return Reason::no_such_edge;
   if (m_.is_boundary_vertex(gone)) {
     // gone may disappear into keep along a boundary edge of an exactly flat piece of
     // boundary (in both spaces): the boundary facets around it are re-tessellated within it.
     bool on_boundary_edge = false;
-    std::vector<const double*> world, material;
+    world.clear();
+    material.clear();
     for (EId e : m_.incident(gone)) {
       const int lg = m_.local_index(e, gone);
       for (int i = 0; i < 4; ++i) {
@@ -131,10 +152,20 @@ Reason Remesher<3>::can_contract_edge(VId keep, VId gone) const {
         return Reason::boundary_not_flat;
     }
   }
+  return Reason::ok;
+}
+
+template <>
+Reason Remesher<3>::link_condition(VId keep, VId gone) const {
+  thread_local std::vector<EId> ring;
+  thread_local std::vector<VId> ring_vertices;
+  thread_local std::vector<Edge> ring_edges;
+  thread_local Link lk, lg;
+  edge_tets(m_, keep, gone, ring);
   // Lk(keep-gone): the other two vertices of each ring tet and the edge between them; with
   // the ghost, each boundary facet (keep, gone, x) adds the edge (x, ghost).
-  std::vector<VId> ring_vertices;
-  std::vector<Edge> ring_edges;
+  ring_vertices.clear();
+  ring_edges.clear();
   for (EId e : ring) {
     VId o[2];
     int k = 0;
@@ -157,7 +188,8 @@ Reason Remesher<3>::can_contract_edge(VId keep, VId gone) const {
   }
   sort_unique(ring_vertices);
   sort_unique(ring_edges);
-  const Link lk = vertex_link(m_, keep), lg = vertex_link(m_, gone);
+  vertex_link(m_, keep, lk);
+  vertex_link(m_, gone, lg);
   // Lk(edge) lies in both links; the condition is that nothing else does.
   if (common(lk.vertices, lg.vertices) != ring_vertices.size() ||
       common(lk.edges, lg.edges) != ring_edges.size() || common(lk.triangles, lg.triangles) != 0)

@@ -102,7 +102,11 @@ bool Remesher<3>::smoothing_target(VId v, const std::vector<Simplex<3>>& star,
 
 template <int D>
 typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
-    VId v, std::vector<Simplex<D>> star) const {
+    VId v, const std::vector<Simplex<D>>& star_given) const {
+  // Sorted, so that the plan does not depend on the order of the incidence lists (into
+  // scratch whose room is reused: this runs for every smoothing and contraction tried).
+  thread_local std::vector<Simplex<D>> star;
+  star.assign(star_given.begin(), star_given.end());
   std::sort(star.begin(), star.end());
   SmoothingPlan plan;
   Point<D> target;
@@ -190,12 +194,10 @@ Reason Remesher<D>::smooth_vertex(VId v) {
 
 template Reason Remesher<2>::can_smooth_vertex(VId) const;
 template Reason Remesher<3>::can_smooth_vertex(VId) const;
-template
-    typename Remesher<2>::SmoothingPlan Remesher<2>::plan_smoothing(VId,
-                                                                    std::vector<Simplex<2>>) const;
-template
-    typename Remesher<3>::SmoothingPlan Remesher<3>::plan_smoothing(VId,
-                                                                    std::vector<Simplex<3>>) const;
+template typename Remesher<2>::SmoothingPlan Remesher<2>::plan_smoothing(
+    VId, const std::vector<Simplex<2>>&) const;
+template typename Remesher<3>::SmoothingPlan Remesher<3>::plan_smoothing(
+    VId, const std::vector<Simplex<3>>&) const;
 template std::vector<Simplex<2>> Remesher<2>::star_simplices(VId) const;
 template std::vector<Simplex<3>> Remesher<3>::star_simplices(VId) const;
 template Reason Remesher<2>::smooth_vertex(VId);
