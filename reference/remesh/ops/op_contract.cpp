@@ -103,9 +103,17 @@ Reason Remesher<D>::contraction_outlook(VId keep, VId gone) const {
     }
     return measure_.goodness_of(measure_.value_of(w.data(), mat.data()));
   };
-  double worst_removed = std::numeric_limits<double>::infinity();
-  for (const auto& s : removed)
-    worst_removed = std::min(worst_removed, goodness(s, nullptr, nullptr));
+  // The worst goodness of the removed elements, evaluated when first needed: most
+  // contractions are refused on orientations alone.
+  double worst_removed_value = std::numeric_limits<double>::infinity();
+  bool worst_removed_known = false;
+  auto worst_removed = [&] {
+    if (!worst_removed_known)
+      for (const auto& s : removed)
+        worst_removed_value = std::min(worst_removed_value, goodness(s, nullptr, nullptr));
+    worst_removed_known = true;
+    return worst_removed_value;
+  };
   // Keep where it is: the re-attached elements, material space first.
   Reason stay = Reason::ok;
   if (cfg_.control_mesh)
@@ -123,7 +131,7 @@ Reason Remesher<D>::contraction_outlook(VId keep, VId gone) const {
   if (stay == Reason::ok) {
     double worst = std::numeric_limits<double>::infinity();
     for (const auto& s : reattached) worst = std::min(worst, goodness(s, nullptr, nullptr));
-    if (!(worst > worst_removed)) stay = Reason::no_improvement;
+    if (!(worst > worst_removed())) stay = Reason::no_improvement;
   }
   if (stay == Reason::ok || m_.is_boundary_vertex(keep)) return stay;
   // Keep where its smoothing would move it, if that smoothing would be kept (it must
@@ -137,7 +145,7 @@ Reason Remesher<D>::contraction_outlook(VId keep, VId gone) const {
   if (!(plan.worst > worst_here)) return stay;
   // Then every element of the star is positive in both spaces (the plan's condition), and
   // the worst must beat the removed elements and keep's old elements where they were.
-  double worst_before = worst_removed;
+  double worst_before = worst_removed();
   for (const auto& s : kept_old)
     worst_before = std::min(worst_before, goodness(s, nullptr, nullptr));
   return plan.worst > worst_before ? Reason::ok : Reason::no_improvement;
