@@ -404,13 +404,11 @@ bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space s
   return star_winding_memo<D>(m, v, star, sp, winding, nullptr);
 }
 
+namespace {
+
+// The winding of v's star, every element of which is positive in sp (the caller knows).
 template <int D>
-bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
-                       int& winding, OrientationMemo<D>* memo) {
-  // Only a star of positive elements is judged: a non-positive element is already a
-  // violation of I1 / I2 of its own, and with one the winding says nothing new.
-  for (EId e : star)
-    if ((memo ? memo->sign(e) : orientation_of(m, m.element(e), sp)) <= 0) return false;
+bool ray_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding) {
   // Try the centroids of the star elements in turn until one gives a generic ray.
   for (std::size_t t = 0; t < star.size(); ++t) {
     const Simplex<D>& s = m.element(star[t]);
@@ -452,6 +450,24 @@ bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Sp
     }
   }
   return false;
+}
+
+}  // namespace
+
+template <int D>
+bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+                       int& winding, OrientationMemo<D>* memo) {
+  // Only a star of positive elements is judged: a non-positive element is already a
+  // violation of I1 / I2 of its own, and with one the winding says nothing new.
+  for (EId e : star)
+    if ((memo ? memo->sign(e) : orientation_of(m, m.element(e), sp)) <= 0) return false;
+  return ray_winding<D>(m, v, star, sp, winding);
+}
+
+template <int D>
+bool star_winding_of_positive(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+                              int& winding) {
+  return ray_winding<D>(m, v, star, sp, winding);
 }
 
 namespace {
@@ -1456,19 +1472,21 @@ pred::ExactMeasure total_measure(const Mesh<D>& m, Space s) {
   return sum;
 }
 
-#define REVMESH_INSTANTIATE(D)                                                           \
-  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);               \
-  template CheckReport check_region<D>(const Mesh<D>&, const std::vector<EId>&,          \
-                                       const std::vector<VId>&, const std::vector<VId>&, \
-                                       const CheckOptions&);                             \
-  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&,           \
-                                      const CheckOptions&);                              \
-  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&,           \
-                                          const CheckOptions&);                          \
-  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                   \
-  template bool exactly_flat<D>(const std::vector<const double*>&);                      \
-  template bool on_flat_pieces<D>(const std::vector<const double*>&);                    \
-  template bool star_winding<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, int&);
+#define REVMESH_INSTANTIATE(D)                                                                   \
+  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);                       \
+  template CheckReport check_region<D>(const Mesh<D>&, const std::vector<EId>&,                  \
+                                       const std::vector<VId>&, const std::vector<VId>&,         \
+                                       const CheckOptions&);                                     \
+  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&,                   \
+                                      const CheckOptions&);                                      \
+  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&,                   \
+                                          const CheckOptions&);                                  \
+  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                           \
+  template bool exactly_flat<D>(const std::vector<const double*>&);                              \
+  template bool on_flat_pieces<D>(const std::vector<const double*>&);                            \
+  template bool star_winding<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, int&);      \
+  template bool star_winding_of_positive<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, \
+                                            int&);
 REVMESH_INSTANTIATE(2)
 REVMESH_INSTANTIATE(3)
 

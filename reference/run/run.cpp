@@ -289,7 +289,8 @@ bool Driver<D>::check_step(int k, std::size_t remesh_begin, bool& injective) {
       for (VId v = 0; v < m_.vertex_slots() && injective; ++v) {
         if (!m_.vertex_alive(v) || boundary[v] || m_.incident(v).empty()) continue;
         int winding = 1;
-        if (star_winding(m_, v, m_.incident(v), Space::world, winding) && winding != 1)
+        // (Every element was just found positive in world space.)
+        if (star_winding_of_positive(m_, v, m_.incident(v), Space::world, winding) && winding != 1)
           injective = false;
       }
     }

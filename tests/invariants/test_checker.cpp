@@ -139,6 +139,12 @@ TEST(Checker, StarWindingTwiceIsNotInjective) {
   int w = 0;
   ASSERT_TRUE(star_winding(m, 0, m.incident(0), Space::world, w));
   EXPECT_EQ(w, 2);
+  // The per-step check's variant, for stars already known positive, counts the same.
+  int w_positive = 0;
+  ASSERT_TRUE(star_winding_of_positive(m, 0, m.incident(0), Space::world, w_positive));
+  EXPECT_EQ(w_positive, 2);
+  ASSERT_TRUE(star_winding_of_positive(m, 0, m.incident(0), Space::material, w_positive));
+  EXPECT_EQ(w_positive, 2);
 }
 
 TEST(Checker, InteriorVertexMovedAcrossItsLink) {
