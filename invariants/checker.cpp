@@ -152,26 +152,27 @@ int orientation_replacing(const Mesh<D>& m, const Simplex<D>& s, Space sp, int k
 }
 
 // The exact orientations of elements in one space, each computed at most once while the
-// memo lives: a check visits each element from up to D+1 vertex stars.
+// memo lives: a check visits each element from up to D+1 vertex stars. One 16-bit entry
+// per element slot, kept between checks: the memo's generation (14 bits) and the sign
+// plus one (2 bits); an entry of another generation is not known yet.
 template <int D>
 class OrientationMemo {
  public:
   OrientationMemo(const Mesh<D>& m, Space sp) : m_(m), sp_(sp), st_(storage(sp)) {
-    const std::size_t n = static_cast<std::size_t>(m.element_slots());
-    grow_to(st_.stamp, n);
-    grow_to(st_.sign, n);
-    if (++st_.generation == 0) {  // wrapped: start afresh
-      std::fill(st_.stamp.begin(), st_.stamp.end(), 0);
+    grow_to(st_.entry, static_cast<std::size_t>(m.element_slots()));
+    if (++st_.generation == kGenerations) {  // wrapped: start afresh
+      std::fill(st_.entry.begin(), st_.entry.end(), 0);
       st_.generation = 1;
     }
     generation_ = st_.generation;
   }
   int sign(EId e) {
-    if (st_.stamp[e] != generation_) {
-      st_.stamp[e] = generation_;
-      st_.sign[e] = static_cast<std::int8_t>(orientation_of(m_, m_.element(e), sp_));
+    std::uint16_t& x = st_.entry[e];
+    if (x >> 2 != generation_) {
+      const int o = orientation_of(m_, m_.element(e), sp_);
+      x = static_cast<std::uint16_t>(generation_ << 2 | (o + 1));
     }
-    return st_.sign[e];
+    return (x & 3) - 1;
   }
   Space space() const { return sp_; }
   // Gives back the per-slot arrays of this thread's memos (none may be alive).
@@ -181,10 +182,10 @@ class OrientationMemo {
   }
 
  private:
+  static constexpr unsigned kGenerations = 1u << 14;  // generations 1 .. 2^14 - 1; 0: none
   struct Storage {
-    std::vector<std::int8_t> sign;
-    std::vector<std::uint32_t> stamp;
-    std::uint32_t generation = 0;
+    std::vector<std::uint16_t> entry;
+    unsigned generation = 0;
   };
   static Storage& storage(Space sp) {
     thread_local Storage st[2];
@@ -193,7 +194,7 @@ class OrientationMemo {
   const Mesh<D>& m_;
   Space sp_;
   Storage& st_;
-  std::uint32_t generation_;
+  unsigned generation_;
 };
 
 template <int D>
