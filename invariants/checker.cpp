@@ -405,11 +405,9 @@ bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space s
   return star_winding_memo<D>(m, v, star, sp, winding, nullptr);
 }
 
-namespace {
-
-// The winding of v's star, every element of which is positive in sp (the caller knows).
 template <int D>
-bool ray_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding) {
+bool star_winding_of_positive(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+                              int& winding) {
   // Try the centroids of the star elements in turn until one gives a generic ray.
   for (std::size_t t = 0; t < star.size(); ++t) {
     const Simplex<D>& s = m.element(star[t]);
@@ -453,8 +451,6 @@ bool ray_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp
   return false;
 }
 
-}  // namespace
-
 template <int D>
 bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
                        int& winding, OrientationMemo<D>* memo) {
@@ -462,13 +458,7 @@ bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Sp
   // violation of I1 / I2 of its own, and with one the winding says nothing new.
   for (EId e : star)
     if ((memo ? memo->sign(e) : orientation_of(m, m.element(e), sp)) <= 0) return false;
-  return ray_winding<D>(m, v, star, sp, winding);
-}
-
-template <int D>
-bool star_winding_of_positive(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
-                              int& winding) {
-  return ray_winding<D>(m, v, star, sp, winding);
+  return star_winding_of_positive<D>(m, v, star, sp, winding);
 }
 
 namespace {
