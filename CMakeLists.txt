@@ -47,8 +47,8 @@ find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(simdjson REQUIRED)
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of a trace's start mesh
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)  # SHA-256 of a trace's start mesh
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 
 add_subdirectory(predicates)

@@ -33,7 +33,7 @@ install(EXPORT revmeshTargets NAMESPACE revmesh:: DESTINATION ${REVMESH_INSTALL_
 
 # Static libraries carry their PRIVATE dependencies into the link interface
 # ($<LINK_ONLY:...>): CGAL and GMP (predicates), zlib and pugixml (mesh files), nlohmann_json,
-# simdjson and OpenSSL's libcrypto (traces). The package must define those targets for its consumers too.
+# simdjson and Nettle (traces). The package must define those targets for its consumers too.
 get_target_property(_revmesh_type revmesh_predicates TYPE)
 if(_revmesh_type STREQUAL "STATIC_LIBRARY")
   set(REVMESH_STATIC ON)
@@ -53,11 +53,13 @@ if(@REVMESH_STATIC@)
   find_dependency(pugixml 1.11)
   find_dependency(nlohmann_json 3)
   find_dependency(simdjson)
-  find_dependency(OpenSSL COMPONENTS Crypto)
   find_dependency(CGAL)
   find_dependency(PkgConfig)
   if(NOT TARGET PkgConfig::GMP)
     pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
+  endif()
+  if(NOT TARGET PkgConfig::NETTLE)
+    pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
   endif()
 endif()
 include("${CMAKE_CURRENT_LIST_DIR}/revmeshTargets.cmake")

@@ -44,7 +44,7 @@ add_library(revmesh_remesh ${revmesh_version_cpp}
   replay/trace.cpp replay/replay.cpp replay/reports.cpp replay/oracle.cpp
   run/deform.cpp run/run.cpp run/print_error.cpp)
 target_link_libraries(revmesh_remesh PUBLIC revmesh_invariants revmesh_core PRIVATE nlohmann_json::nlohmann_json
-  simdjson::simdjson OpenSSL::Crypto)
+  simdjson::simdjson PkgConfig::NETTLE)
 # include/revmesh/oracle.hpp, the oracle API, is included as <revmesh/oracle.hpp>.
 target_include_directories(revmesh_remesh PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config clang libclang-rt-14-dev
   libcgal-dev libgmp-dev libeigen3-dev zlib1g-dev
-  libcli11-dev nlohmann-json3-dev libsimdjson-dev libssl-dev libpugixml-dev
+  libcli11-dev nlohmann-json3-dev libsimdjson-dev nettle-dev libpugixml-dev
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
   gmsh tetgen python3-meshio python3-matplotlib python3-numpy time parallel
   pybind11-dev python3-dev python3-pytest python3-hypothesis
