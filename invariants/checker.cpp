@@ -753,12 +753,15 @@ void facet_holders(const Mesh<D>& m, EId e, EId (&held)[D + 1][8], int (&n)[D + 
 // check_region; with topology_known (check_operation's certificate, see there) the stars
 // of stars_changed are only wound, not walked, and the boundary around them is not
 // checked for closedness; with world_known as well, not even wound (their world
-// windings are certified too, and the material ones are off).
+// windings are certified too, and the material ones are off). With orientation_judged
+// the elements' orientations are not computed (check_operation has judged them, by its
+// own rule for changed elements, and drops these verdicts).
 template <int D>
 CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements,
                               const std::vector<VId>& stars_changed,
                               const std::vector<VId>& stars_moved, const CheckOptions& opt,
-                              bool topology_known, bool world_known = false) {
+                              bool topology_known, bool world_known = false,
+                              bool orientation_judged = false) {
   CheckReport r;
   // What the memo said about these stars was about the mesh before: forget it; the
   // windings below (or the certificate) say it again for the mesh now.
@@ -788,6 +791,7 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
       continue;
     }
     for (Space sp : {Space::world, Space::material}) {
+      if (orientation_judged) break;
       if ((sp == Space::world && !opt.world) || (sp == Space::material && !opt.material)) continue;
       const int o = orientation_of(m, s, sp);
       if (o <= 0) add_orientation_violation(r, opt, sp, o, e, to_ids(s));
@@ -910,10 +914,15 @@ std::vector<VId> common_vertices(const std::vector<Simplex<D>>& ss) {
 }
 
 // Oriented facets appearing once in a set of simplices (the region's boundary), as
-// (sorted key, parity) pairs.
+// (sorted key, parity) pairs in increasing order, into out. Each facet is packed into one
+// 128-bit integer (its sorted ids, 31 bits each, then the parity), so that the sort that
+// pairs equal facets compares integers (this runs twice for every operation checked).
 template <int D>
-std::vector<std::pair<Facet<D>, int>> region_boundary(const std::vector<Simplex<D>>& ss) {
-  std::vector<std::pair<Facet<D>, int>> all;
+void region_boundary(const std::vector<Simplex<D>>& ss,
+                     std::vector<std::pair<Facet<D>, int>>& out) {
+  using Key = unsigned __int128;
+  thread_local std::vector<Key> all;  // scratch, its room kept from call to call
+  all.clear();
   for (const auto& s : ss)
     for (int i = 0; i <= D; ++i) {
       Facet<D> f;
@@ -921,17 +930,23 @@ std::vector<std::pair<Facet<D>, int>> region_boundary(const std::vector<Simplex<
         if (k != i) f[j++] = s[k];
       int parity = (D - i) & 1;
       parity ^= sort_with_parity(f);
-      all.emplace_back(f, parity);
+      Key key = 0;
+      for (int k = 0; k < D; ++k) key = key << 31 | static_cast<std::uint32_t>(f[k]);
+      all.push_back(key << 1 | static_cast<unsigned>(parity));
     }
   std::sort(all.begin(), all.end());
-  std::vector<std::pair<Facet<D>, int>> out;
+  out.clear();
   for (std::size_t a = 0; a < all.size();) {
     std::size_t b = a;
-    while (b < all.size() && all[b].first == all[a].first) ++b;
-    if (b - a == 1) out.push_back(all[a]);
+    while (b < all.size() && all[b] >> 1 == all[a] >> 1) ++b;
+    if (b - a == 1) {
+      Facet<D> f;
+      Key key = all[a] >> 1;
+      for (int k = D - 1; k >= 0; --k, key >>= 31) f[k] = static_cast<VId>(key & 0x7fffffff);
+      out.emplace_back(f, static_cast<int>(all[a] & 1));
+    }
     a = b;
   }
-  return out;
 }
 
 // Three points in 3D on one line, exactly: every projection onto a coordinate plane is
@@ -1246,8 +1261,9 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   for (EId e : after_ids) after_simplices.push_back(m.element(e));
   std::vector<Simplex<D>> before_simplices = fp.removed;
   before_simplices.insert(before_simplices.end(), survivors.begin(), survivors.end());
-  auto rb = region_boundary<D>(before_simplices);
-  auto ab = region_boundary<D>(after_simplices);
+  thread_local std::vector<std::pair<Facet<D>, int>> rb, ab;  // scratch
+  region_boundary<D>(before_simplices, rb);
+  region_boundary<D>(after_simplices, ab);
   std::vector<std::pair<Facet<D>, int>> only_before, only_after;
   std::set_difference(rb.begin(), rb.end(), ab.begin(), ab.end(), std::back_inserter(only_before));
   std::set_difference(ab.begin(), ab.end(), rb.begin(), rb.end(), std::back_inserter(only_after));
@@ -1443,10 +1459,11 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     return kept;
   };
   const CheckReport kept = without_orientation(
-      check_region_impl(m, after_ids, changed, moved, local_opt, topology_known, world_known));
+      check_region_impl(m, after_ids, changed, moved, local_opt, topology_known, world_known,
+                        /*orientation_judged=*/true));
   if (g_certificate_audit && topology_known) {
-    const CheckReport full =
-        without_orientation(check_region_impl(m, after_ids, changed, moved, opt, false));
+    const CheckReport full = without_orientation(
+        check_region_impl(m, after_ids, changed, moved, opt, false, false, true));
     if (kept.ok() && !full.ok())
       throw std::logic_error("check_operation: a certified check missed " +
                              full.violations.front().kind + ": " + full.violations.front().message);
