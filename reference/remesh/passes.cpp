@@ -199,10 +199,13 @@ std::size_t Remesher<D>::remesh_step(BadList bad) {
   // (the deformation before it has moved the world: forget the last step's).
   memory_.new_step();
   remembering_ = cfg_.remember_rejections;
+  world_memo_.clear();
+  in_step_ = true;
   struct Forget {
     bool& flag;
-    ~Forget() { flag = false; }
-  } forget{remembering_};
+    bool& in_step;
+    ~Forget() { flag = in_step = false; }
+  } forget{remembering_, in_step_};
   std::sort(bad.begin(), bad.end());
   std::vector<Simplex<D>> originals;
   originals.reserve(bad.size());

@@ -313,6 +313,20 @@ void Remesher<D>::flush_piece(Open& o) {
   o.unflushed = m_.mark();
 }
 
+// The stars a check of fp may have recorded in the world-winding memo (check_operation:
+// the vertices of its added and removed elements, and of the elements around its moved
+// vertices), forgotten.
+template <int D>
+void Remesher<D>::forget_windings(const Footprint<D>& fp) {
+  for (const auto& s : fp.removed)
+    for (VId v : s) world_memo_.set(v, false);
+  for (const auto& s : fp.added)
+    for (VId v : s) world_memo_.set(v, false);
+  for (VId v : fp.moved)
+    for (EId e : m_.incident(v))
+      for (VId w : m_.element(e)) world_memo_.set(w, false);
+}
+
 template <int D>
 Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pieces) {
   const std::size_t begin = m_.mark();
@@ -359,6 +373,7 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
       // With the control mesh, material space is valid at all times (every kept change
       // was checked).
       o.material_valid_before = cfg_.control_mesh;
+      if (in_step_) o.world_memo = &world_memo_;
       return o;
     }());
     if (cfg_.verify == VerifyMode::full)
@@ -386,6 +401,8 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
           std::string("operation ") + op_name(op) + " broke an invariant:\n" + relevant.summary(),
           relevant);
     if (folds) {
+      // Rolled back: what the check just found about these stars was about the change.
+      forget_windings(fp);
       note(op, Reason::not_injective);
       return Reason::not_injective;
     }

@@ -419,7 +419,10 @@ class Remesher {
   const RemeshStats& stats() const { return stats_; }  ///< The counts so far.
   /// Gives back the memory of the rejection memory (which then remembers nothing): a run
   /// calls it before writing its final mesh. The remesher stays usable.
-  void release_memory() { memory_.release(); }
+  void release_memory() {
+    memory_.release();
+    world_memo_ = {};
+  }
   /// Puts back counts taken earlier: the run's step recovery, after undoing a step through
   /// the journal, so that the counts describe the history that was kept.
   void restore_stats(const RemeshStats& s) { stats_ = s; }
@@ -490,6 +493,7 @@ class Remesher {
   Reason remembered(const RejectionMemory::Key& k, Reason r, const RejectionMemory::Watch& watch);
   // A kept top-level change: the stars of every vertex it touched changed now.
   void touch(const Footprint<D>& fp);
+  void forget_windings(const Footprint<D>& fp);  // a checked change rolled back
   void merge_touched(std::vector<EId>& A) const;
   // Where smooth_vertex() moves v: the average of its neighbours (2D) or the Chebyshev
   // centre of its star (3D), for the star given as simplices. False if there is none.
@@ -504,6 +508,12 @@ class Remesher {
   std::array<double, static_cast<int>(Pass::count)> pass_seconds_{};
   RejectionMemory memory_;
   bool remembering_ = false;
+  // Inside remesh_step(), where only the remesher changes the mesh: the world windings
+  // that the checks of kept operations found, so that a later operation whose region
+  // they cover is certified (check_operation) instead of winding the same stars again.
+  // Cleared at each step (the deformation moved the world).
+  WorldWindingMemo world_memo_;
+  bool in_step_ = false;
   struct RecallCheck {
     bool pending = false;
     RejectionMemory::Key key{};
