@@ -6,7 +6,7 @@ Sections (--only, comma-separated; default all but `big`):
            for H in --ladder-h: tets in -> out, user CPU, s/step, us/tet/step,
            attempts/tet, kept/rejected, peak bytes/tet, final worst energy, steps ending
            above d_max, exit code; and the cost exponent (least-squares slope of
-           log CPU over log tets).
+           log CPU over log tets). With --repeat N each bar runs N times (median CPU).
   jobs     the thesis's two jobs (twist 180 deg / 360 steps at d_max 50; stretch 1.7x /
            300 steps at d_max 40) on the built-in bar and on a gmsh bar of ~4,000 tets.
   peer     one CGAL tetrahedral_isotropic_remeshing iteration on the same meshes
@@ -157,14 +157,29 @@ HEAD = ("| tets in → out | CPU s | s / step | µs / tet / step | attempts / te
 RULE = "|---|---|---|---|---|---|---|---|---|---|"
 
 
-def ladder(b, hs):
+def ladder(b, hs, repeat):
     print("\n## Ladder: the bar twisted 180° in 100 steps, defaults (d_max 45)\n")
+    if repeat > 1:
+        print(f"(Each bar run {repeat} times: CPU and peak B / tet are the medians, the CPU "
+              "range in brackets; the runs are deterministic, so every other column is the "
+              "same in each.)\n")
     print("| bar `--h` " + HEAD)
     print("|---" + RULE)
     xs, ys = [], []
     for h in hs:
-        r = b.run(f"ladder_h{h}", ["--mesh", b.box(h)])
-        print(f"| {h} | " + row_of(r), flush=True)
+        runs = [b.run(f"ladder_h{h}", ["--mesh", b.box(h)]) for _ in range(repeat)]
+        cpus = sorted(x["cpu"] for x in runs)
+        r = dict(runs[0], cpu=cpus[len(cpus) // 2],
+                 rss=sorted(x["rss"] for x in runs)[len(runs) // 2])
+        if any((x["kept"], x["rejected"], x["tets_out"]) != (r["kept"], r["rejected"], r["tets_out"])
+               for x in runs):
+            r["code"] = f"{r['code']} (runs differ!)"
+        row = row_of(r)
+        if repeat > 1:
+            cells = row.split(" | ")
+            cells[1] += f" ({cpus[0]:.1f}–{cpus[-1]:.1f})"
+            row = " | ".join(cells)
+        print(f"| {h} | " + row, flush=True)
         xs.append(math.log(r["tets_in"]))
         ys.append(math.log(r["cpu"]))
     if len(xs) >= 2:
@@ -267,6 +282,9 @@ def main():
     ap.add_argument("--ladder-h", default="0.25,0.125,0.0833,0.0625,0.05")
     ap.add_argument("--peer-h", default="0.0625")
     ap.add_argument("--idle-h", default="0.0625")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run each ladder bar this many times and report the median CPU "
+                         "(one sample on a shared VM can be a quarter off)")
     args = ap.parse_args()
     b = Bench(args)
     sections = args.only.split(",")
@@ -277,7 +295,7 @@ def main():
           "the mesh and writing the outputs.")
     t0 = time.time()
     if "ladder" in sections:
-        ladder(b, [float(h) for h in args.ladder_h.split(",")])
+        ladder(b, [float(h) for h in args.ladder_h.split(",")], max(1, args.repeat))
     if "jobs" in sections:
         jobs(b)
     if "peer" in sections:
