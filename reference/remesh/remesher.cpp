@@ -313,20 +313,6 @@ void Remesher<D>::flush_piece(Open& o) {
   o.unflushed = m_.mark();
 }
 
-// The stars a check of fp may have recorded in the world-winding memo (check_operation:
-// the vertices of its added and removed elements, and of the elements around its moved
-// vertices), forgotten.
-template <int D>
-void Remesher<D>::forget_windings(const Footprint<D>& fp) {
-  for (const auto& s : fp.removed)
-    for (VId v : s) world_memo_.set(v, false);
-  for (const auto& s : fp.added)
-    for (VId v : s) world_memo_.set(v, false);
-  for (VId v : fp.moved)
-    for (EId e : m_.incident(v))
-      for (VId w : m_.element(e)) world_memo_.set(w, false);
-}
-
 template <int D>
 Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pieces) {
   const std::size_t begin = m_.mark();
@@ -401,8 +387,9 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
           std::string("operation ") + op_name(op) + " broke an invariant:\n" + relevant.summary(),
           relevant);
     if (folds) {
-      // Rolled back: what the check just found about these stars was about the change.
-      forget_windings(fp);
+      // Rolled back: what the check just recorded about the touched stars was about the
+      // change. (Rare: no run of the benchmark has one; forgetting everything is simplest.)
+      world_memo_.clear();
       note(op, Reason::not_injective);
       return Reason::not_injective;
     }

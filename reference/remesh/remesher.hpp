@@ -493,7 +493,6 @@ class Remesher {
   Reason remembered(const RejectionMemory::Key& k, Reason r, const RejectionMemory::Watch& watch);
   // A kept top-level change: the stars of every vertex it touched changed now.
   void touch(const Footprint<D>& fp);
-  void forget_windings(const Footprint<D>& fp);  // a checked change rolled back
   void merge_touched(std::vector<EId>& A) const;
   // Where smooth_vertex() moves v: the average of its neighbours (2D) or the Chebyshev
   // centre of its star (3D), for the star given as simplices. False if there is none.
