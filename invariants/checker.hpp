@@ -71,7 +71,8 @@ struct OrientationCounts {
 /// covers v's neighbourhood exactly once. check_operation reads it for the mesh before
 /// the operation and leaves it right for the mesh after (for every vertex whose star the
 /// operation changed). A caller that changes the mesh in any other way (a deformation)
-/// must clear what it changed. Replay keeps one.
+/// must clear what it changed. Replay keeps one, and so does the run's remesher inside
+/// each step.
 struct WorldWindingMemo {
   std::vector<std::uint8_t> once;  ///< by vertex slot (missing: 0)
   /// once[v], or false beyond the array.

@@ -195,17 +195,16 @@ std::size_t Remesher<D>::remesh_step() {
 // is improved.
 template <int D>
 std::size_t Remesher<D>::remesh_step(BadList bad) {
-  // Inside the step only the remesher changes the mesh, so its rejection memory is valid
-  // (the deformation before it has moved the world: forget the last step's).
+  // Inside the step only the remesher changes the mesh, so its rejection memory and its
+  // world-winding memo are valid (the deformation before it has moved the world: forget
+  // the last step's).
   memory_.new_step();
-  remembering_ = cfg_.remember_rejections;
   world_memo_.clear();
   in_step_ = true;
-  struct Forget {
-    bool& flag;
+  struct Leave {
     bool& in_step;
-    ~Forget() { flag = in_step = false; }
-  } forget{remembering_, in_step_};
+    ~Leave() { in_step = false; }
+  } leave{in_step_};
   std::sort(bad.begin(), bad.end());
   std::vector<Simplex<D>> originals;
   originals.reserve(bad.size());

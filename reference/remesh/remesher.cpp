@@ -257,7 +257,7 @@ void Remesher<D>::in_pass(Pass pass, Reason r) {
 
 template <int D>
 bool Remesher<D>::recalled(const RejectionMemory::Key& k, Reason& r) {
-  if (!remembering_ || !open_.empty()) return false;
+  if (!remembering() || !open_.empty()) return false;
   r = memory_.recall(k);
   if (r == Reason::ok) return false;
   if (cfg_.check_rejection_memory) {
@@ -288,7 +288,7 @@ Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r,
                              std::to_string(k.v[2]) + " was remembered as " +
                              reason_name(recall_check_.reason) + " but is now " + reason_name(r));
   }
-  if (remembering_ && open_.empty() && r != Reason::ok && r != Reason::link_condition &&
+  if (remembering() && open_.empty() && r != Reason::ok && r != Reason::link_condition &&
       r != Reason::not_injective)
     memory_.remember(k, r, watch);
   return r;

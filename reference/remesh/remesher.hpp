@@ -506,13 +506,14 @@ class Remesher {
   RemeshStats stats_;
   std::array<double, static_cast<int>(Pass::count)> pass_seconds_{};
   RejectionMemory memory_;
-  bool remembering_ = false;
   // Inside remesh_step(), where only the remesher changes the mesh: the world windings
   // that the checks of kept operations found, so that a later operation whose region
   // they cover is certified (check_operation) instead of winding the same stars again.
   // Cleared at each step (the deformation moved the world).
   WorldWindingMemo world_memo_;
-  bool in_step_ = false;
+  bool in_step_ = false;  // inside remesh_step(): both memories are valid
+  // The rejection memory is used inside a step unless --retry-rejected turned it off.
+  bool remembering() const { return in_step_ && cfg_.remember_rejections; }
   struct RecallCheck {
     bool pending = false;
     RejectionMemory::Key key{};

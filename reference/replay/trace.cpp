@@ -32,7 +32,7 @@ void put_double(std::string& out, double x) {
 }
 
 std::string sha256_hex(const std::string& bytes) {
-  // Nettle's SHA-256: a small library (libcrypto, which did this before, added 1.4 MB to
+  // Nettle's SHA-256: a small library (libcrypto, which did this before, added 1.3 MB to
   // the resident size of every process for this one digest).
   sha256_ctx ctx;
   sha256_init(&ctx);
