@@ -764,13 +764,10 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
                               bool orientation_judged = false) {
   CheckReport r;
   // What the memo said about these stars was about the mesh before: forget it; the
-  // windings below (or the certificate) say it again for the mesh now.
-  // (With world_known the certificate says it again for the touched stars of the mesh
-  // now exactly as the memo had it: interior ones wound once, boundary ones unknown; only
-  // the vertices that died are forgotten.)
-  if (opt.world_memo) {
-    for (VId v : stars_changed)
-      if (!world_known || !m.vertex_alive(v)) opt.world_memo->set(v, false);
+  // windings below say it again for the mesh now. (With world_known the certificate says
+  // it: check_operation sets the memo.)
+  if (opt.world_memo && !world_known) {
+    for (VId v : stars_changed) opt.world_memo->set(v, false);
     for (VId v : stars_moved) opt.world_memo->set(v, false);
   }
   thread_local std::vector<EId> es;  // scratch: no allocation per operation
@@ -864,7 +861,8 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
     if (m.vertex_alive(v) && !std::binary_search(verts.begin(), verts.end(), v)) moved.push_back(v);
   std::sort(moved.begin(), moved.end());
   moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
-  for (VId v : moved) check_winding<D>(m, v, opt, r, false, memos);
+  if (!world_known)  // (certified too)
+    for (VId v : moved) check_winding<D>(m, v, opt, r, false, memos);
   return r;
 }
 
@@ -1134,30 +1132,62 @@ bool closed_on_each_plane(const std::vector<SignedFacet<D>>& facets) {
 
 }  // namespace
 
-// The world windings, certified (given the material certificate: the region's boundary
-// and all positions unchanged, every new element positive in material space). The same
-// argument as in material space, in world space: if the region before is embedded in the
-// world too and every new element is positive there, the new elements tile it exactly
-// once, and near any touched vertex only the elements holding it cover, as before; so
-// every touched star covers its world neighbourhood as often as before. The memo gives
-// both premises: a common vertex u of the region whose world star was all positive and
-// wound once (its cones at u do not overlap, so the region, inside that star, is
-// embedded), and every touched interior vertex wound once before. Then each still winds
-// once. Only for operations that move and create no vertex (the flips and removals, and a
-// contraction whose kept vertex stays where it is).
+// The vertex c whose star after the operation is exactly the region after, and which
+// lies inside that region (on no facet of its boundary), or kNone. A contraction's kept
+// vertex, an insertion's new vertex and a smoothed vertex are such centres.
 template <int D>
-bool world_certified(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt,
-                     const CheckReport& r, const std::vector<VId>& common,
-                     const std::vector<VId>& touched) {
-  if (!opt.world || !opt.world_memo || !fp.moved.empty() || !fp.new_vertices.empty() ||
-      r.has(Invariant::I2_world))
-    return false;
+VId new_star_centre(const Mesh<D>& m, const std::vector<EId>& after_ids,
+                    const std::vector<Simplex<D>>& after_simplices,
+                    const std::vector<VId>& on_boundary) {
+  std::vector<EId> distinct = after_ids;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  // Every element after holds c, so they are among c's star: as many means the same.
+  for (VId c : common_vertices<D>(after_simplices))
+    if (!std::binary_search(on_boundary.begin(), on_boundary.end(), c) &&
+        m.incident(c).size() == distinct.size())
+      return c;
+  return kNone;
+}
+
+// The star of c winds exactly once around c in space sp (every element of it positive
+// there: the caller has checked).
+template <int D>
+bool wound_once(const Mesh<D>& m, VId c, Space sp) {
+  int winding = 0;
+  return star_winding_of_positive<D>(m, c, m.incident(c), sp, winding) && winding == 1;
+}
+
+// The world windings, certified (given the topology certificate: the region's boundary
+// the same facets at the same positions, the region after embedded in material space).
+// The same argument in world space. If the region is embedded in the world before or
+// after, and every element after is positive there, the elements after tile the same
+// point set exactly once, and near any vertex of the region only the elements holding it
+// cover, before and after. So a touched star inside the region (on no boundary facet of
+// it: all its elements are in the region, before and after) covers its neighbourhood
+// once, and a touched star on the region's boundary covers it as often as before.
+// Embedded before: a common vertex u of the region before had a world star all positive
+// and wound once (the memo says so; its cones at u do not overlap, and the region lies
+// among them). Or embedded after: the region after is the star of a vertex c inside it
+// (new_star_centre), wound once around c (computed), and the region before was all
+// positive (then it covers every point exactly as the region after does: at most once).
+// The memo must then also say that every touched interior vertex on the region's
+// boundary wound once before.
+template <int D, class BeforePositive>
+bool world_certified(const Mesh<D>& m, const CheckOptions& opt, const CheckReport& r,
+                     bool positive_after, const std::vector<VId>& common_before, VId centre,
+                     const std::vector<VId>& touched, const std::vector<VId>& on_boundary,
+                     BeforePositive before_positive) {
+  if (!opt.world || !opt.world_memo || !positive_after || r.has(Invariant::I2_world)) return false;
   const WorldWindingMemo& memo = *opt.world_memo;
-  if (std::none_of(common.begin(), common.end(), [&](VId u) { return memo.known(u); }))
-    return false;
+  const bool embedded_before =
+      std::any_of(common_before.begin(), common_before.end(), [&](VId u) { return memo.known(u); });
   for (VId v : touched)
-    if (!memo.known(v) && m.vertex_alive(v) && !m.is_boundary_vertex(v)) return false;
-  return true;
+    if (std::binary_search(on_boundary.begin(), on_boundary.end(), v) && !memo.known(v) &&
+        m.vertex_alive(v) && !m.is_boundary_vertex(v))
+      return false;
+  return embedded_before ||
+         (centre != kNone && before_positive() && wound_once(m, centre, Space::world));
 }
 
 template <int D>
@@ -1216,6 +1246,7 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     return p;
   };
   // I1 / I2 on the region after.
+  bool world_positive_after = true;  // every element after (survivors too)
   for (std::size_t k = 0; k < after_ids.size(); ++k) {
     const EId e = after_ids[k];
     const Simplex<D>& s = m.element(e);
@@ -1223,6 +1254,7 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     if (om <= 0) add_orientation_violation(r, opt, Space::material, om, e, to_ids(s));
     const int ow = orientation_of(m, s, Space::world);
     if (ow > 0) continue;
+    world_positive_after = false;
     // A changed (not new) element may stay non-positive only if it was so before.
     if (!is_added[k] && pred::orient<D>(before_corners(s, Space::world).data()) <= 0) continue;
     add_orientation_violation(r, opt, Space::world, ow, e, to_ids(s));
@@ -1273,11 +1305,12 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // same before and after and none of its vertices moved, the two measures are equal
   // exactly, and this is certified without summing. Otherwise the exact sums decide.
   bool boundary_vertex_moved = false;
+  std::vector<VId> on_boundary;  // the vertices of the region's boundary (when it is kept)
   if (only_before.empty() && only_after.empty()) {
-    std::vector<VId> on_boundary;
     for (const auto& [key, parity] : rb)
       on_boundary.insert(on_boundary.end(), key.begin(), key.end());
     std::sort(on_boundary.begin(), on_boundary.end());
+    on_boundary.erase(std::unique(on_boundary.begin(), on_boundary.end()), on_boundary.end());
     for (VId v : fp.moved)
       boundary_vertex_moved =
           boundary_vertex_moved || std::binary_search(on_boundary.begin(), on_boundary.end(), v);
@@ -1431,8 +1464,18 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // boundary facets, glued to the rest of the mesh through them as before: every star
   // stays connected, every edge keeps one fan, the mesh boundary does not change. Then
   // only the world windings of the touched stars are computed (`topology_known`).
+  //
+  // The region before need not lie in one star: it is enough that the region after does
+  // and is embedded. If the region after is the star of a vertex c inside it (a
+  // contraction whose kept vertex moves, an insertion; see new_star_centre) and that star
+  // winds once around c (computed: one star instead of every touched one), it is embedded
+  // (every ray from c crosses one element). The region before, all positive (material
+  // space was valid), has the same boundary, so it covers every point as often: at most
+  // once, and it is embedded too. The argument above then goes on unchanged.
   CheckOptions local_opt = opt;
   bool topology_known = false, world_known = false;
+  std::vector<VId> common;  // of the region before
+  VId centre = kNone;       // of the region after (new_star_centre), if it is a star
   if (opt.material_valid_before && certified && !r.has(Invariant::I1_material)) {
     std::vector<Simplex<D>> region = fp.removed;
     region.insert(region.end(), survivors.begin(), survivors.end());
@@ -1444,12 +1487,28 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     for (const auto& s : fp.added)
       for (VId v : s)
         own_vertices = own_vertices && std::binary_search(known.begin(), known.end(), v);
-    const std::vector<VId> common = common_vertices<D>(region);
-    if (own_vertices && !common.empty()) {
-      local_opt.material = false;
-      topology_known = true;
-      world_known = world_certified(m, fp, opt, r, common, changed);
+    common = common_vertices<D>(region);
+    if (own_vertices) {
+      centre = new_star_centre<D>(m, after_ids, after_simplices, on_boundary);
+      topology_known =
+          !common.empty() || (centre != kNone && wound_once(m, centre, Space::material));
     }
+  }
+  std::vector<VId> touched = changed;
+  touched.insert(touched.end(), moved.begin(), moved.end());
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  if (topology_known) {
+    local_opt.material = false;
+    auto before_positive = [&] {
+      for (const auto& s : fp.removed)
+        if (pred::orient<D>(before_corners(s, Space::world).data()) <= 0) return false;
+      for (const auto& s : survivors)
+        if (pred::orient<D>(before_corners(s, Space::world).data()) <= 0) return false;
+      return true;
+    };
+    world_known = world_certified(m, opt, r, world_positive_after, common, centre, touched,
+                                  on_boundary, before_positive);
   }
   auto without_orientation = [&](const CheckReport& local) {
     CheckReport kept;
@@ -1467,6 +1526,15 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     if (kept.ok() && !full.ok())
       throw std::logic_error("check_operation: a certified check missed " +
                              full.violations.front().kind + ": " + full.violations.front().message);
+  }
+  if (world_known) {
+    // The memo for the mesh after, as certified: a touched star inside the region winds
+    // once; one on its boundary as before; a vertex that died is forgotten.
+    for (VId v : touched)
+      if (!m.vertex_alive(v))
+        opt.world_memo->set(v, false);
+      else if (!std::binary_search(on_boundary.begin(), on_boundary.end(), v))
+        opt.world_memo->set(v, true);
   }
   r.merge(kept, opt.max_examples);
   return r;

@@ -102,8 +102,8 @@ struct CheckOptions {
   /// check_operation only: the mesh satisfied I1 and I3 in material space before the
   /// operation (as it does after every checked operation of a run or a replay). Then the
   /// material winding of the stars an operation touches is certified without computing
-  /// it when the operation's region lies in the star of one vertex and keeps its boundary
-  /// (see check_operation).
+  /// it when the operation's region keeps its boundary and lies in the star of one vertex,
+  /// or becomes the star of one vertex, which winds once (see check_operation).
   bool material_valid_before = false;
   /// check_operation only: what is known about world windings before the operation; kept
   /// right for the mesh after (see WorldWindingMemo). With the material certificate it

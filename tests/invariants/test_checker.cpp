@@ -2,6 +2,7 @@
 // kind of violation and the offending ids.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <utility>
@@ -478,6 +479,174 @@ TEST(Checker, WorldWindingMemoIsKeptForTheMeshAfter) {
   EXPECT_TRUE(flip({0, 5, 6}, {0, 6, 7}, {5, 6, 7}, {0, 5, 7}).ok());
   set_certificate_audit(false);
   EXPECT_TRUE(memo.known(0));
+}
+
+// A disc: vertex 0 and three rings of ten vertices around it (ring j = 1..3, spoke k:
+// vertex polar(j, k), at radius j), the quads between rings split by a diagonal. In a
+// space where it is `twice` wound its spokes are 72 degrees apart (the second five turned
+// 5 degrees more, so that no two vertices meet): it wraps twice around vertex 0, whose
+// star winds twice, while every other star is fine. Otherwise they are 36 degrees apart.
+VId polar(int j, int k) {
+  return j == 0 ? 0 : 1 + 10 * (j - 1) + k % 10;
+}
+
+Mesh<2> polar_disc(bool world_twice, bool material_twice) {
+  const double pi = std::acos(-1.0);
+  auto at = [&](int j, int k, bool twice) -> Point<2> {
+    const double deg = twice ? 72.0 * k + (k >= 5 ? 5.0 : 0.0) : 36.0 * k;
+    return {j * std::cos(deg * pi / 180), j * std::sin(deg * pi / 180)};
+  };
+  std::vector<Point<2>> world{{0, 0}}, material{{0, 0}};
+  for (int j = 1; j <= 3; ++j)
+    for (int k = 0; k < 10; ++k) {
+      world.push_back(at(j, k, world_twice));
+      material.push_back(at(j, k, material_twice));
+    }
+  std::vector<Simplex<2>> els;
+  for (int k = 0; k < 10; ++k) els.push_back({0, polar(1, k), polar(1, k + 1)});
+  for (int j = 1; j < 3; ++j)
+    for (int k = 0; k < 10; ++k) {
+      els.push_back({polar(j, k), polar(j + 1, k), polar(j + 1, k + 1)});
+      els.push_back({polar(j, k), polar(j + 1, k + 1), polar(j, k + 1)});
+    }
+  return Mesh<2>::from_soup(world, material, els);
+}
+
+// Contracts vertex b into a, as the contraction does: b's star goes, its elements without
+// a come back with a instead of b, a moves to `to` (both spaces), b dies.
+Footprint<2> contract(Mesh<2>& m, VId b, VId a, const Point<2>& to) {
+  const auto mark = m.mark();
+  const std::vector<EId> star = m.incident(b);
+  std::vector<Simplex<2>> back;
+  for (EId e : star) {
+    Simplex<2> s = m.element(e);
+    if (std::find(s.begin(), s.end(), a) == s.end()) {
+      std::replace(s.begin(), s.end(), b, a);
+      back.push_back(s);
+    }
+    m.remove_element(e);
+  }
+  for (const auto& s : back) m.add_element(s);
+  m.set_world(a, to);
+  m.set_material(a, to);
+  m.remove_vertex(b);
+  return footprint_since(m, mark);
+}
+
+// Spoke 0 lies at 0 degrees in either space, so a point on it is the same in both.
+const Point<2> kMidRing12{1.5, 0.0}, kNearCentre{0.05, 0.0};
+
+// The certificate through the region after: a contraction whose kept vertex moves has a
+// region before (the stars of both ends) that lies in no single star, but its region
+// after is the kept vertex's star. With material space (falsely) claimed valid, that star
+// is wound (once) and the touched stars are certified, so vertex 0, on the region's
+// boundary and wound twice, is not looked at; without the claim it is; the audit objects.
+TEST(Checker, AContractionWhoseKeptVertexMovesIsCertifiedThroughItsNewStar) {
+  auto m = polar_disc(/*world_twice=*/false, /*material_twice=*/true);
+  ASSERT_TRUE(check_mesh(m).has("star_not_injective_material")) << check_mesh(m).summary();
+  const auto fp = contract(m, polar(2, 0), polar(1, 0), kMidRing12);
+  CheckOptions opt;
+  opt.material_valid_before = true;
+  EXPECT_TRUE(check_operation(m, fp, opt).ok()) << check_operation(m, fp, opt).summary();
+  opt.material_valid_before = false;
+  const auto full = check_operation(m, fp, opt);
+  ASSERT_TRUE(full.has("star_not_injective_material")) << full.summary();
+  for (const auto& v : full.violations) EXPECT_EQ(v.vertices, (std::vector<std::int64_t>{0}));
+  opt.material_valid_before = true;
+  set_certificate_audit(true);
+  EXPECT_THROW(check_operation(m, fp, opt), std::logic_error);
+  set_certificate_audit(false);
+}
+
+// The centre of the region after is wound, not trusted: contracting ring vertex (1, 0)
+// into vertex 0 (which moves a little) leaves 0's star wound twice, and that is found
+// with material space claimed valid, and in the world with a memo that vouches for every
+// other touched star.
+TEST(Checker, TheCentreOfTheNewStarIsWoundNotTrusted) {
+  {
+    auto m = polar_disc(false, true);
+    const auto fp = contract(m, polar(1, 0), 0, kNearCentre);
+    CheckOptions opt;
+    opt.material_valid_before = true;
+    EXPECT_TRUE(check_operation(m, fp, opt).has("star_not_injective_material"));
+  }
+  {
+    auto m = polar_disc(true, false);
+    WorldWindingMemo memo;
+    for (VId v = 1; v < m.vertex_slots(); ++v) memo.set(v, true);
+    const auto fp = contract(m, polar(1, 0), 0, kNearCentre);
+    CheckOptions opt;
+    opt.material_valid_before = true;
+    opt.world_memo = &memo;
+    EXPECT_TRUE(check_operation(m, fp, opt).has("star_not_injective_world"));
+    EXPECT_FALSE(memo.known(0));
+  }
+}
+
+// World windings certified for operations that move a vertex: a smoothing (its region
+// is the star of the moved vertex, which the memo knows) and a contraction whose kept
+// vertex moves (through its new star). A memo that (falsely) vouches for vertex 0, wound
+// twice in the world and on each region's boundary, is believed; without it the winding
+// is computed; the audit computes it too and objects.
+TEST(Checker, WorldWindingsAreCertifiedWhenAVertexMoves) {
+  for (bool smoothing : {true, false}) {
+    SCOPED_TRACE(smoothing ? "smoothing" : "contraction");
+    auto m = polar_disc(/*world_twice=*/true, /*material_twice=*/false);
+    Footprint<2> fp;
+    if (smoothing) {
+      const VId v = polar(1, 1);
+      const auto mark = m.mark();
+      Point<2> w = m.world(v), x = m.material(v);
+      for (int k = 0; k < 2; ++k) w[k] *= 1.1, x[k] *= 1.1;  // outward along its spoke
+      m.set_world(v, w);
+      m.set_material(v, x);
+      fp = footprint_since(m, mark);
+    } else {
+      fp = contract(m, polar(2, 0), polar(1, 0), kMidRing12);
+    }
+    CheckOptions opt;
+    opt.material_valid_before = true;
+    ASSERT_TRUE(check_operation(m, fp, opt).has("star_not_injective_world"));
+    // A memo that knows nothing vouches for nothing: the winding of 0 is computed.
+    WorldWindingMemo nothing;
+    opt.world_memo = &nothing;
+    EXPECT_TRUE(check_operation(m, fp, opt).has("star_not_injective_world"));
+    WorldWindingMemo memo;
+    for (VId v = 0; v < m.vertex_slots(); ++v) memo.set(v, true);
+    opt.world_memo = &memo;
+    EXPECT_TRUE(check_operation(m, fp, opt).ok()) << check_operation(m, fp, opt).summary();
+    set_certificate_audit(true);
+    EXPECT_THROW(check_operation(m, fp, opt), std::logic_error);
+    set_certificate_audit(false);
+  }
+}
+
+// On a disc that is fine in both spaces the certified checks agree with the audit, and
+// the memo is kept right: after the contraction the kept vertex is known to wind once
+// (certified through its new star), and the dead vertex is forgotten.
+TEST(Checker, CertifiedMovesKeepTheMemoRight) {
+  auto m = polar_disc(false, false);
+  ASSERT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+  WorldWindingMemo memo;
+  for (VId v = 0; v < m.vertex_slots(); ++v)
+    if (!m.is_boundary_vertex(v)) memo.set(v, true);
+  memo.set(polar(1, 0), false);  // unknown: the certificate must establish it
+  Mesh<2> audited = m;
+  WorldWindingMemo audited_memo = memo;
+  CheckOptions opt;
+  opt.material_valid_before = true;
+  opt.world_memo = &memo;
+  const auto r = check_operation(m, contract(m, polar(2, 0), polar(1, 0), kMidRing12), opt);
+  EXPECT_TRUE(r.ok()) << r.summary();
+  EXPECT_TRUE(memo.known(polar(1, 0)));
+  EXPECT_FALSE(memo.known(polar(2, 0)));
+  EXPECT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+  // The same with the audit (which computes the windings, and marks the memo itself).
+  opt.world_memo = &audited_memo;
+  set_certificate_audit(true);
+  const auto fp = contract(audited, polar(2, 0), polar(1, 0), kMidRing12);
+  EXPECT_NO_THROW(EXPECT_TRUE(check_operation(audited, fp, opt).ok()));
+  set_certificate_audit(false);
 }
 
 TEST(Checker, AnInputMeshWithIsolatedVerticesIsValid) {
