@@ -1,5 +1,8 @@
 // The revmesh command: parses the command line (CLI11) and dispatches to a subcommand.
 #include <CLI/CLI.hpp>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <iostream>
 
 #include "reference/cli/commands.hpp"
@@ -9,6 +12,14 @@
 
 int main(int argc, char** argv) {
   using namespace revmesh;
+#if defined(__GLIBC__)
+  // glibc raises its mmap threshold whenever a large block is freed, so that later large
+  // arrays come from the heap instead, where the room they leave behind is rarely given
+  // back. A fixed threshold keeps every block of 128 KiB or more in a mapping of its own,
+  // returned to the system when freed: a run's peak RSS is about 0.9 MB lower
+  // (docs/performance.md).
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
   CLI::App app{"revmesh: verified local remeshing of triangle and tetrahedral meshes"};
   app.require_subcommand(1);
   const std::string version =

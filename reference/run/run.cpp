@@ -1,5 +1,9 @@
 #include "reference/run/run.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -211,6 +215,16 @@ class Driver {
   double deform_seconds_ = 0, remesh_seconds_ = 0;  // this step's, all its pieces
   std::int64_t refined_ = 0;                        // edges split by the boundary refinement pass
 };
+
+// Gives the heap's free memory back to the system (glibc). A step frees much of what it
+// allocated (its lists, the journal's undone records), in pieces scattered through the
+// heap; left resident, the next step's peak would come on top of them, and the run's peak
+// would grow with the fragmentation rather than with what is live (docs/performance.md).
+void give_back_free_memory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
 
 // Moves the driven vertices to the deformation at time t (journaled).
 template <int D>
@@ -538,6 +552,7 @@ RunOutcome Driver<D>::run_steps(RunOutcome out, Clock::time_point t_start) {
     // the current step's.
     if (!o_.undo && !o_.undo_to && o_.trace.empty()) m_.clear_journal();
     step_marks_.push_back(m_.mark());
+    give_back_free_memory();
     if (!o_.quiet && (seconds_since(last_progress) > 1.0 || g_stop_signal)) {
       progress(k, end.remeshed, seconds_since(t_start));
       last_progress = Clock::now();
@@ -553,7 +568,13 @@ RunOutcome Driver<D>::run_steps(RunOutcome out, Clock::time_point t_start) {
   remesher_.release_memory();
   release_check_memory();
   if (!o_.undo && !o_.undo_to) m_.release_journal();
-  io::write_mesh(o_.out + "/final." + o_.format, frame_mesh());
+  {
+    const io::RawMesh final_mesh = frame_mesh();
+    // Without undo the mesh is not needed any more: it goes before the file is written.
+    if (!o_.undo && !o_.undo_to) m_ = Mesh<D>();
+    give_back_free_memory();
+    io::write_mesh(o_.out + "/final." + o_.format, final_mesh);
+  }
   if (o_.undo && out.exit_code != kExitBug) {
     m_.undo_to(0);
     const Mesh<D> input = to_mesh<D>(input_);
