@@ -1176,16 +1176,15 @@ bool wound_once(const Mesh<D>& m, VId c, Space sp) {
 template <int D, class BeforePositive>
 bool world_certified(const Mesh<D>& m, const CheckOptions& opt, const CheckReport& r,
                      bool positive_after, const std::vector<VId>& common_before, VId centre,
-                     const std::vector<VId>& touched, const std::vector<VId>& on_boundary,
-                     BeforePositive before_positive) {
+                     const std::vector<VId>& on_boundary, BeforePositive before_positive) {
   if (!opt.world || !opt.world_memo || !positive_after || r.has(Invariant::I2_world)) return false;
   const WorldWindingMemo& memo = *opt.world_memo;
   const bool embedded_before =
       std::any_of(common_before.begin(), common_before.end(), [&](VId u) { return memo.known(u); });
-  for (VId v : touched)
-    if (std::binary_search(on_boundary.begin(), on_boundary.end(), v) && !memo.known(v) &&
-        m.vertex_alive(v) && !m.is_boundary_vertex(v))
-      return false;
+  // (Every vertex of the region's boundary is touched: it is a vertex of a removed element
+  // or of a survivor.)
+  for (VId v : on_boundary)
+    if (!memo.known(v) && m.vertex_alive(v) && !m.is_boundary_vertex(v)) return false;
   return embedded_before ||
          (centre != kNone && before_positive() && wound_once(m, centre, Space::world));
 }
@@ -1494,10 +1493,6 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
           !common.empty() || (centre != kNone && wound_once(m, centre, Space::material));
     }
   }
-  std::vector<VId> touched = changed;
-  touched.insert(touched.end(), moved.begin(), moved.end());
-  std::sort(touched.begin(), touched.end());
-  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
   if (topology_known) {
     local_opt.material = false;
     auto before_positive = [&] {
@@ -1507,8 +1502,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
         if (pred::orient<D>(before_corners(s, Space::world).data()) <= 0) return false;
       return true;
     };
-    world_known = world_certified(m, opt, r, world_positive_after, common, centre, touched,
-                                  on_boundary, before_positive);
+    world_known = world_certified(m, opt, r, world_positive_after, common, centre, on_boundary,
+                                  before_positive);
   }
   auto without_orientation = [&](const CheckReport& local) {
     CheckReport kept;
@@ -1530,11 +1525,12 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   if (world_known) {
     // The memo for the mesh after, as certified: a touched star inside the region winds
     // once; one on its boundary as before; a vertex that died is forgotten.
-    for (VId v : touched)
-      if (!m.vertex_alive(v))
-        opt.world_memo->set(v, false);
-      else if (!std::binary_search(on_boundary.begin(), on_boundary.end(), v))
-        opt.world_memo->set(v, true);
+    for (const std::vector<VId>* list : {&changed, &moved})
+      for (VId v : *list)
+        if (!m.vertex_alive(v))
+          opt.world_memo->set(v, false);
+        else if (!std::binary_search(on_boundary.begin(), on_boundary.end(), v))
+          opt.world_memo->set(v, true);
   }
   r.merge(kept, opt.max_examples);
   return r;

@@ -472,12 +472,16 @@ std::string contraction_problem(const TraceLine<D>& t, const std::vector<VId>& d
     return "a contraction removes exactly one vertex, this line removes " +
            std::to_string(died.size());
   const VId g = died[0];
-  // Try every neighbour k of g (a vertex sharing a removed element with it).
+  // Try every neighbour k of g (a vertex sharing a removed element with it) that every
+  // new element holds (an image of an element holding g holds k).
   std::vector<Simplex<D>> star;
   for (const auto& s : t.remove)
     if (holds<D>(s, g)) star.push_back(s);
+  const std::vector<VId> in_every_new = common_vertices<D>(t.add);
   for (VId k : all_vertices<D>(star)) {
     if (k == g) continue;
+    if (!t.add.empty() && !std::binary_search(in_every_new.begin(), in_every_new.end(), k))
+      continue;
     auto is_image = [&](const Simplex<D>& a) {
       return std::any_of(star.begin(), star.end(), [&](Simplex<D> s) {
         std::replace(s.begin(), s.end(), g, k);
