@@ -752,10 +752,10 @@ void facet_holders(const Mesh<D>& m, EId e, EId (&held)[D + 1][8], int (&n)[D + 
 
 // check_region; with topology_known (check_operation's certificate, see there) the stars
 // of stars_changed are only wound, not walked, and the boundary around them is not
-// checked for closedness; with world_known as well, not even wound (their world
-// windings are certified too, and the material ones are off). With orientation_judged
-// the elements' orientations are not computed (check_operation has judged them, by its
-// own rule for changed elements, and drops these verdicts).
+// checked for closedness; with world_known as well, no touched star (changed or moved)
+// is even wound (their world windings are certified too, and the material ones are off).
+// With orientation_judged the elements' orientations are not computed (check_operation
+// has judged them, by its own rule for changed elements, and drops these verdicts).
 template <int D>
 CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements,
                               const std::vector<VId>& stars_changed,
@@ -1476,17 +1476,15 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   std::vector<VId> common;  // of the region before
   VId centre = kNone;       // of the region after (new_star_centre), if it is a star
   if (opt.material_valid_before && certified && !r.has(Invariant::I1_material)) {
-    std::vector<Simplex<D>> region = fp.removed;
-    region.insert(region.end(), survivors.begin(), survivors.end());
-    std::vector<VId> known;
-    for (const auto& s : region) known.insert(known.end(), s.begin(), s.end());
+    std::vector<VId> known;  // the vertices of the region before (removed and survivors)
+    for (const auto& s : before_simplices) known.insert(known.end(), s.begin(), s.end());
     known.insert(known.end(), fp.new_vertices.begin(), fp.new_vertices.end());
     std::sort(known.begin(), known.end());
     bool own_vertices = true;
     for (const auto& s : fp.added)
       for (VId v : s)
         own_vertices = own_vertices && std::binary_search(known.begin(), known.end(), v);
-    common = common_vertices<D>(region);
+    common = common_vertices<D>(before_simplices);
     if (own_vertices) {
       centre = new_star_centre<D>(m, after_ids, after_simplices, on_boundary);
       topology_known =
@@ -1496,11 +1494,9 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   if (topology_known) {
     local_opt.material = false;
     auto before_positive = [&] {
-      for (const auto& s : fp.removed)
-        if (pred::orient<D>(before_corners(s, Space::world).data()) <= 0) return false;
-      for (const auto& s : survivors)
-        if (pred::orient<D>(before_corners(s, Space::world).data()) <= 0) return false;
-      return true;
+      return std::all_of(before_simplices.begin(), before_simplices.end(), [&](const auto& s) {
+        return pred::orient<D>(before_corners(s, Space::world).data()) > 0;
+      });
     };
     world_known = world_certified(m, opt, r, world_positive_after, common, centre, on_boundary,
                                   before_positive);

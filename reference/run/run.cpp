@@ -217,9 +217,10 @@ class Driver {
 };
 
 // Gives the heap's free memory back to the system (glibc). A step frees much of what it
-// allocated (its lists, the journal's undone records), in pieces scattered through the
-// heap; left resident, the next step's peak would come on top of them, and the run's peak
-// would grow with the fragmentation rather than with what is live (docs/performance.md).
+// allocated (its lists, the checks' scratch, the rejection memory's old tables), in
+// pieces scattered through the heap; left resident, the next step's peak would come on top
+// of them, and the run's peak would grow with the fragmentation rather than with what is
+// live (docs/performance.md).
 void give_back_free_memory() {
 #if defined(__GLIBC__)
   malloc_trim(0);
