@@ -152,9 +152,10 @@ int orientation_replacing(const Mesh<D>& m, const Simplex<D>& s, Space sp, int k
 }
 
 // The exact orientations of elements in one space, each computed at most once while the
-// memo lives: a check visits each element from up to D+1 vertex stars. One 16-bit entry
-// per element slot, kept between checks: the memo's generation (14 bits) and the sign
-// plus one (2 bits); an entry of another generation is not known yet.
+// memo lives: a check visits each element from up to D+1 vertex stars. One byte per
+// element slot, kept between checks: the memo's generation (6 bits) and the sign plus one
+// (2 bits); an entry of another generation is not known yet. Every 63rd memo clears the
+// array (a byte per slot, where 16-bit entries cleared less often took twice the room).
 template <int D>
 class OrientationMemo {
  public:
@@ -167,10 +168,10 @@ class OrientationMemo {
     generation_ = st_.generation;
   }
   int sign(EId e) {
-    std::uint16_t& x = st_.entry[e];
+    std::uint8_t& x = st_.entry[e];
     if (x >> 2 != generation_) {
       const int o = orientation_of(m_, m_.element(e), sp_);
-      x = static_cast<std::uint16_t>(generation_ << 2 | (o + 1));
+      x = static_cast<std::uint8_t>(generation_ << 2 | (o + 1));
     }
     return (x & 3) - 1;
   }
@@ -182,9 +183,9 @@ class OrientationMemo {
   }
 
  private:
-  static constexpr unsigned kGenerations = 1u << 14;  // generations 1 .. 2^14 - 1; 0: none
+  static constexpr unsigned kGenerations = 1u << 6;  // generations 1 .. 63; 0: none
   struct Storage {
-    std::vector<std::uint16_t> entry;
+    std::vector<std::uint8_t> entry;
     unsigned generation = 0;
   };
   static Storage& storage(Space sp) {

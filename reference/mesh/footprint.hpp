@@ -73,7 +73,6 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
   // backwards: the oldest record of a vertex is the last one we apply.
   for (std::size_t k = j.size(); k-- > begin;) {
     const Record& r = j[k];
-    const double* p = j.payload(r);
     if (r.kind == RecordKind::set_world || r.kind == RecordKind::set_material ||
         r.kind == RecordKind::remove_vertex) {
       auto it = fp.before.find(r.id);
@@ -81,27 +80,24 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
           it != fp.before.end()
               ? it->second
               : typename Footprint<D>::VertexState{m.world(r.id), m.material(r.id)};
-      if (r.kind == RecordKind::set_world) std::copy(p, p + D, st.world.begin());
-      if (r.kind == RecordKind::set_material) std::copy(p, p + D, st.material.begin());
+      if (r.kind == RecordKind::set_world) st.world = j.position(r);
+      if (r.kind == RecordKind::set_material) st.material = j.position(r);
       if (r.kind == RecordKind::remove_vertex) {
-        std::copy(p, p + D, st.world.begin());
-        std::copy(p + D, p + 2 * D, st.material.begin());
+        st.world = j.position(r, 0);
+        st.material = j.position(r, 1);
       }
       fp.before[r.id] = st;
     }
   }
   for (std::size_t k = begin; k < j.size(); ++k) {
     const Record& r = j[k];
-    const double* p = j.payload(r);
     switch (r.kind) {
       case RecordKind::add_element:
         added_ids.push_back(r.id);
         break;
       case RecordKind::remove_element:
         if (!erase_one(added_ids, r.id)) {
-          Simplex<D> s;
-          for (int i = 0; i <= D; ++i) s[i] = static_cast<VId>(p[i]);
-          fp.removed.push_back(s);
+          fp.removed.push_back(j.simplex(r));
           fp.removed_ids.push_back(r.id);
         }
         break;
@@ -152,49 +148,56 @@ struct Touched {
 };
 
 /// The Touched sets of the journal records from `begin` to the end of m's journal: the
-/// arguments of check_region() for that range.
+/// arguments of check_region() for that range. Each id enters its list once (a bit per
+/// slot says it is in): a busy step of a large mesh names some vertices hundreds of times,
+/// and lists with the repeats, sorted and cut afterwards, were the largest allocation at
+/// the end of such a step.
 template <int D>
 Touched<D> touched_since(const Mesh<D>& m, std::size_t begin) {
   const auto& j = m.journal();
   Touched<D> t;
-  std::vector<VId> moved;
+  const auto nv = static_cast<std::size_t>(m.vertex_slots());
+  std::vector<bool> changed(nv), moved(nv), reshaped(nv);
+  std::vector<bool> element_in(static_cast<std::size_t>(m.element_slots()));
+  auto once = [](std::vector<bool>& in, std::vector<std::int32_t>& list, std::int32_t id) {
+    const auto k = static_cast<std::size_t>(id);
+    if (k >= in.size()) in.resize(k + 1);  // (not for a journal range of the current mesh)
+    if (in[k]) return;
+    in[k] = true;
+    list.push_back(id);
+  };
+  std::vector<VId> moved_list;
   for (std::size_t k = begin; k < j.size(); ++k) {
     const Record& r = j[k];
     switch (r.kind) {
       case RecordKind::add_element:
         if (m.element_alive(r.id)) {
-          t.elements.push_back(r.id);
-          for (VId v : m.element(r.id)) t.stars_changed.push_back(v);
+          once(element_in, t.elements, r.id);
+          for (VId v : m.element(r.id)) once(changed, t.stars_changed, v);
         }
         break;
-      case RecordKind::remove_element: {
-        const double* p = j.payload(r);
-        for (int i = 0; i <= D; ++i) t.stars_changed.push_back(static_cast<VId>(p[i]));
+      case RecordKind::remove_element:
+        for (VId v : j.simplex(r)) once(changed, t.stars_changed, v);
         break;
-      }
       case RecordKind::set_world:
       case RecordKind::set_material:
-        moved.push_back(r.id);
+        once(moved, moved_list, r.id);
         break;
       default:
         break;
     }
   }
-  auto sort_unique = [](auto& v) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-  };
-  sort_unique(moved);
-  for (VId v : moved) {
+  std::sort(moved_list.begin(), moved_list.end());
+  for (VId v : moved_list) {
     if (!m.vertex_alive(v)) continue;
     for (EId e : m.incident(v)) {
-      t.elements.push_back(e);
-      for (VId w : m.element(e)) t.stars_moved.push_back(w);
+      once(element_in, t.elements, e);
+      for (VId w : m.element(e)) once(reshaped, t.stars_moved, w);
     }
   }
-  sort_unique(t.elements);
-  sort_unique(t.stars_changed);
-  sort_unique(t.stars_moved);
+  std::sort(t.elements.begin(), t.elements.end());
+  std::sort(t.stars_changed.begin(), t.stars_changed.end());
+  std::sort(t.stars_moved.begin(), t.stars_moved.end());
   return t;
 }
 

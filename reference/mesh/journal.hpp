@@ -2,8 +2,10 @@
 /// The journal: the single undo mechanism of revmesh.
 ///
 /// Each primitive mutator of Mesh appends one Record saying what it overwrote. Undoing a
-/// record restores exactly that. Records are compact (a kind, a flag, an id and an offset
-/// into a shared payload of doubles) because a long run journals every deformation step.
+/// record restores exactly that. Records are compact (a kind, a flag, an id and an index
+/// into the removed elements' vertex ids or into the positions overwritten) because a
+/// long run journals every deformation step, and a busy step of a large mesh tens of
+/// thousands of removed elements.
 ///
 /// Transaction is the scope an operation opens: it remembers the journal length at its
 /// start, and unless commit() is called its destructor undoes everything after it.
@@ -13,7 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <vector>
+#include <deque>
 
 #include "reference/mesh/types.hpp"
 
@@ -22,23 +24,26 @@ namespace revmesh {
 /// What a journal record undoes: one primitive mutation of Mesh.
 enum class RecordKind : std::uint8_t {
   add_element,     ///< id = new element; flag = appended (else popped from the free list)
-  remove_element,  ///< id = element; payload = its D+1 vertex ids
+  remove_element,  ///< id = element; ids = its D+1 vertex ids
   add_vertex,      ///< id = new vertex; flag = appended
   revive_vertex,   ///< id = vertex taken out of the free list; payload = its index there
-  remove_vertex,   ///< id = vertex; payload = world then material position
-  set_world,       ///< id = vertex; payload = previous world position
-  set_material,    ///< id = vertex; payload = previous material position
+  remove_vertex,   ///< id = vertex; positions = world then material position
+  set_world,       ///< id = vertex; positions = previous world position
+  set_material,    ///< id = vertex; positions = previous material position
 };
-
 /// One journal record: what one primitive mutator overwrote (see RecordKind).
 struct Record {
-  RecordKind kind;        ///< which mutation
-  bool appended;          ///< the new slot was appended (else taken from the free list)
-  std::int32_t id;        ///< the vertex or element id it concerns
-  std::uint32_t payload;  ///< offset into Journal::payload
+  RecordKind kind;  ///< which mutation
+  bool appended;    ///< the new slot was appended (else taken from the free list)
+  std::int32_t id;  ///< the vertex or element id it concerns
+  /// Index into the journal's vertex ids or positions, or (revive_vertex) the free-list index
+  std::uint32_t payload;
 };
 
-/// The undo log of one Mesh: records, oldest first, and their shared payload of doubles.
+/// The undo log of one Mesh: records, oldest first, and their payloads. Each is a deque,
+/// not a vector: a busy step of a large mesh journals tens of thousands of records, and a
+/// vector that doubles holds its old and its new copy at once, at the moment the step
+/// reaches its largest; a deque grows by blocks and gives them back when cleared.
 /// Only Mesh writes it (its primitive mutators push, Mesh::undo_to() pops); everyone else
 /// reads it, through Mesh::journal().
 template <int D>
@@ -48,38 +53,63 @@ class Journal {
   bool empty() const { return records_.empty(); }       ///< True iff there are no records.
   /// Record i (0 = oldest; i < size()).
   const Record& operator[](std::size_t i) const { return records_[i]; }
-  /// The payload of record r (ids stored as doubles, or positions), as many doubles as its
-  /// kind says.
-  const double* payload(const Record& r) const { return payload_.data() + r.payload; }
+  /// The vertex ids of a remove_element record.
+  const Simplex<D>& simplex(const Record& r) const { return simplices_[r.payload]; }
+  /// Position k of a vertex record: the previous position of a set_world or set_material
+  /// record (k = 0), the world (k = 0) and material (k = 1) positions of a remove_vertex.
+  const Point<D>& position(const Record& r, int k = 0) const {
+    return points_[r.payload + static_cast<std::size_t>(k)];
+  }
+  /// The free-list index of a revive_vertex record.
+  std::size_t free_index(const Record& r) const { return r.payload; }
 
   /// Appends a record without payload.
   void push(RecordKind kind, std::int32_t id, bool appended = false) {
-    records_.push_back({kind, appended, id, static_cast<std::uint32_t>(payload_.size())});
+    records_.push_back({kind, appended, id, 0});
   }
-  /// Appends a record with the n doubles at data as its payload.
-  void push(RecordKind kind, std::int32_t id, const double* data, int n) {
-    push(kind, id);
-    payload_.insert(payload_.end(), data, data + n);
+  /// Appends a record of a removed element, with its vertex ids.
+  void push(RecordKind kind, std::int32_t id, const Simplex<D>& s) {
+    records_.push_back({kind, false, id, static_cast<std::uint32_t>(simplices_.size())});
+    simplices_.push_back(s);
+  }
+  /// Appends a vertex record with n positions.
+  void push(RecordKind kind, std::int32_t id, const Point<D>* p, int n) {
+    records_.push_back({kind, false, id, static_cast<std::uint32_t>(points_.size())});
+    points_.insert(points_.end(), p, p + n);
+  }
+  /// Appends a revive_vertex record with the vertex's index in the free list.
+  void push_index(RecordKind kind, std::int32_t id, std::uint32_t index) {
+    records_.push_back({kind, false, id, index});
   }
   /// Drops the newest record and its payload (size() > 0).
   void pop() {
-    payload_.resize(records_.back().payload);
+    const Record& r = records_.back();
+    if (r.kind == RecordKind::remove_element) {
+      simplices_.pop_back();
+    } else if (r.kind == RecordKind::remove_vertex) {
+      points_.resize(points_.size() - 2);
+    } else if (r.kind == RecordKind::set_world || r.kind == RecordKind::set_material) {
+      points_.pop_back();
+    }
     records_.pop_back();
   }
-  /// Drops every record (keeping the room they took, for the next ones).
+  /// Drops every record.
   void clear() {
     records_.clear();
-    payload_.clear();
+    simplices_.clear();
+    points_.clear();
   }
-  /// Drops every record and gives their room back.
+  /// Drops every record and gives all their room back.
   void release() {
     records_ = {};
-    payload_ = {};
+    simplices_ = {};
+    points_ = {};
   }
 
  private:
-  std::vector<Record> records_;
-  std::vector<double> payload_;
+  std::deque<Record> records_;
+  std::deque<Simplex<D>> simplices_;
+  std::deque<Point<D>> points_;
 };
 
 /// RAII scope of one operation. See the file comment.

@@ -293,9 +293,7 @@ EId Mesh<D>::add_element(const Simplex<D>& s) {
 
 template <int D>
 void Mesh<D>::remove_element(EId e) {
-  double ids[kVerts];
-  for (int i = 0; i < kVerts; ++i) ids[i] = elements_[e][i];
-  journal_.push(RecordKind::remove_element, e, ids, kVerts);
+  journal_.push(RecordKind::remove_element, e, elements_[e]);
   unlink(e);
   elements_[e].fill(kNone);
   free_elements_.push_back(e);
@@ -348,12 +346,12 @@ VId Mesh<D>::add_vertex_at(VId id, const Point<D>& w, const Point<D>& m) {
   if (id < 0 || id > vertex_slots() || vertex_alive_[id])
     throw std::invalid_argument("vertex id " + std::to_string(id) + " is in use or out of range");
   const auto it = std::find(free_vertices_.begin(), free_vertices_.end(), id);
-  const double index = static_cast<double>(it - free_vertices_.begin());
+  const auto index = static_cast<std::uint32_t>(it - free_vertices_.begin());
   free_vertices_.erase(it);
   world_[id] = w;
   material_[id] = m;
   vertex_alive_[id] = 1;
-  journal_.push(RecordKind::revive_vertex, id, &index, 1);
+  journal_.push_index(RecordKind::revive_vertex, id, index);
   return id;
 }
 
@@ -361,9 +359,8 @@ template <int D>
 void Mesh<D>::remove_vertex(VId v) {
   if (!incident_[v].empty()) throw std::logic_error("remove_vertex: vertex still in use");
   std::vector<EId>().swap(incident_[v]);  // a dead vertex holds no room for a list
-  double data[2 * D];
-  for (int k = 0; k < D; ++k) data[k] = world_[v][k], data[D + k] = material_[v][k];
-  journal_.push(RecordKind::remove_vertex, v, data, 2 * D);
+  const Point<D> both[2] = {world_[v], material_[v]};
+  journal_.push(RecordKind::remove_vertex, v, both, 2);
   // A free slot always holds zeros, so that reusing and undoing leaves no trace.
   world_[v].fill(0.0);
   material_[v].fill(0.0);
@@ -373,13 +370,13 @@ void Mesh<D>::remove_vertex(VId v) {
 
 template <int D>
 void Mesh<D>::set_world(VId v, const Point<D>& p) {
-  journal_.push(RecordKind::set_world, v, world_[v].data(), D);
+  journal_.push(RecordKind::set_world, v, &world_[v], 1);
   world_[v] = p;
 }
 
 template <int D>
 void Mesh<D>::set_material(VId v, const Point<D>& p) {
-  journal_.push(RecordKind::set_material, v, material_[v].data(), D);
+  journal_.push(RecordKind::set_material, v, &material_[v], 1);
   material_[v] = p;
 }
 
@@ -389,7 +386,6 @@ template <int D>
 void Mesh<D>::undo_to(std::size_t mark) {
   while (journal_.size() > mark) {
     const Record r = journal_[journal_.size() - 1];
-    const double* data = journal_.payload(r);
     switch (r.kind) {
       case RecordKind::add_element:
         unlink(r.id);
@@ -404,7 +400,7 @@ void Mesh<D>::undo_to(std::size_t mark) {
       case RecordKind::remove_element: {
         // LIFO: the slot freed by this removal is on top of the free list.
         free_elements_.pop_back();
-        for (int i = 0; i < kVerts; ++i) elements_[r.id][i] = static_cast<VId>(data[i]);
+        elements_[r.id] = journal_.simplex(r);
         link(r.id);
         break;
       }
@@ -425,18 +421,20 @@ void Mesh<D>::undo_to(std::size_t mark) {
         world_[r.id].fill(0.0);
         material_[r.id].fill(0.0);
         vertex_alive_[r.id] = 0;
-        free_vertices_.insert(free_vertices_.begin() + static_cast<std::ptrdiff_t>(data[0]), r.id);
+        free_vertices_.insert(
+            free_vertices_.begin() + static_cast<std::ptrdiff_t>(journal_.free_index(r)), r.id);
         break;
       case RecordKind::remove_vertex:
         free_vertices_.pop_back();
-        for (int k = 0; k < D; ++k) world_[r.id][k] = data[k], material_[r.id][k] = data[D + k];
+        world_[r.id] = journal_.position(r, 0);
+        material_[r.id] = journal_.position(r, 1);
         vertex_alive_[r.id] = 1;
         break;
       case RecordKind::set_world:
-        for (int k = 0; k < D; ++k) world_[r.id][k] = data[k];
+        world_[r.id] = journal_.position(r);
         break;
       case RecordKind::set_material:
-        for (int k = 0; k < D; ++k) material_[r.id][k] = data[k];
+        material_[r.id] = journal_.position(r);
         break;
     }
     journal_.pop();

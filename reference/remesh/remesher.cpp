@@ -220,7 +220,11 @@ void RejectionMemory::remember(const Key& k, Reason r, const Watch& watch) {
 }
 
 void RejectionMemory::touch(VId v) {
-  if (static_cast<std::size_t>(v) >= changed_.size()) changed_.resize(v + 1, 0);
+  const auto n = static_cast<std::size_t>(v) + 1;
+  if (n > changed_.size()) {
+    detail::make_room(changed_, n);  // by an eighth: resize() alone would double the room
+    changed_.resize(n, 0);
+  }
   changed_[v] = clock_;
 }
 
