@@ -312,6 +312,12 @@ template <int D>
 void check_winding(const Mesh<D>& m, VId v, const CheckOptions& opt, CheckReport& r,
                    bool interior_known = false, const Memos<D>& memos = {});
 
+// check_star()'s per-slot walk state, one per thread.
+std::vector<std::uint8_t>& star_walk_state() {
+  thread_local std::vector<std::uint8_t> state;
+  return state;
+}
+
 template <int D, class NeighborFn>
 void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions& opt,
                 CheckReport& r, const Memos<D>& memos = {},
@@ -319,8 +325,9 @@ void check_star(const Mesh<D>& m, VId v, NeighborFn neighbor, const CheckOptions
   const auto& star = m.incident(v);
   if (star.empty()) return;
   // Connectivity by a walk across facets containing v. `state` is indexed by element
-  // slot (0: not in the star, 1: in it, 2: walked to); it is all 0 between calls.
-  thread_local std::vector<std::uint8_t> state;
+  // slot (0: not in the star, 1: in it, 2: walked to); it is all 0 between calls, and
+  // shared by every instance of this template (a byte per slot each, otherwise).
+  std::vector<std::uint8_t>& state = star_walk_state();
   thread_local std::vector<EId> todo;
   grow_to(state, static_cast<std::size_t>(m.element_slots()));
   for (EId e : star) state[e] = 1;

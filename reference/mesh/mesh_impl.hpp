@@ -190,7 +190,16 @@ void Mesh<D>::link(EId e) {
   for (int i = 0; i < kVerts; ++i) {
     auto& list = incident_[s[i]];
     auto it = std::lower_bound(list.begin(), list.end(), e);
-    if (it == list.end() || *it != e) list.insert(it, e);
+    if (it != list.end() && *it == e) continue;
+    // A full list grows by a few entries, not by doubling: most lists are built to their
+    // exact size, and one more element would double each of them (a quarter of the lists'
+    // memory at the peak of a run on a 144,000-tet bar).
+    if (list.size() == list.capacity()) {
+      const auto at = it - list.begin();
+      list.reserve(list.size() + std::max<std::size_t>(4, list.size() / 8));
+      it = list.begin() + at;
+    }
+    list.insert(it, e);
   }
   // An element with a repeated vertex (broken input) has no neighbours.
   if (has_repeated_vertex<D>(s)) return;

@@ -145,27 +145,27 @@ std::size_t RejectionMemory::hash(const Key& k) {
   return static_cast<std::size_t>(h);
 }
 
-bool RejectionMemory::recallable(const Entry& e) const {
+bool RejectionMemory::recallable(const Entry& e, const Watch& watch) const {
   if (e.time < forget_before_) return false;
-  for (VId v : e.watch)
+  for (VId v : watch)
     if (v != kNone && static_cast<std::size_t>(v) < changed_.size() && changed_[v] >= e.time)
       return false;
   return true;
 }
 
-Reason RejectionMemory::recall(const Key& k) const {
+Reason RejectionMemory::recall(const Key& k, const Watch& watch) const {
   if (table_.empty()) return Reason::ok;
   const std::size_t mask = table_.size() - 1;
   for (std::size_t i = hash(k) & mask;; i = (i + 1) & mask) {
     const Entry& e = table_[i];
     if (e.time == 0) return Reason::ok;
     if (!e.holds(k)) continue;
-    return recallable(e) ? e.reason : Reason::ok;
+    return recallable(e, watch) ? e.reason : Reason::ok;
   }
 }
 
 void RejectionMemory::insert(const Entry& entry) {
-  static_assert(sizeof(Entry) == 40);
+  static_assert(sizeof(Entry) == 24);
   const Key key{entry.op, entry.v};
   const std::size_t mask = table_.size() - 1;
   for (std::size_t i = hash(key) & mask;; i = (i + 1) & mask) {
@@ -180,10 +180,16 @@ void RejectionMemory::insert(const Entry& entry) {
 void RejectionMemory::rebuild() {
   std::vector<Entry> old;
   old.swap(table_);
-  // Only what can still be recalled is kept: entries of an earlier step, or whose watched
-  // stars changed since, never answer again.
+  // Only what can still be recalled is kept: entries of an earlier step, or whose key's
+  // stars changed since, never answer again. A face removal's verdict watches the face's
+  // apexes, which the table does not store: its entries stay until the step ends.
+  auto live_entry = [&](const Entry& e) {
+    if (e.time == 0) return false;
+    if (e.op == Op::multi_face_removal) return e.time >= forget_before_;
+    return recallable(e, watch_of(Key{e.op, e.v}));
+  };
   std::size_t live = 0;
-  for (const Entry& e : old) live += e.time != 0 && recallable(e);
+  for (const Entry& e : old) live += live_entry(e);
   // At the cap, the newest quarter of the cap is kept (by time; entries of the same time
   // go together, so perhaps fewer).
   std::uint64_t keep_after = 0;
@@ -191,7 +197,7 @@ void RejectionMemory::rebuild() {
     std::vector<std::uint64_t> times;
     times.reserve(live);
     for (const Entry& e : old)
-      if (e.time != 0 && recallable(e)) times.push_back(e.time);
+      if (live_entry(e)) times.push_back(e.time);
     const std::size_t keep = kMaxSlots / 4;
     std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(keep), times.end(),
                      std::greater<>());
@@ -203,16 +209,15 @@ void RejectionMemory::rebuild() {
   table_.assign(size, Entry{});
   used_ = 0;
   for (const Entry& e : old)
-    if (e.time > keep_after && recallable(e)) insert(e);
+    if (e.time > keep_after && live_entry(e)) insert(e);
 }
 
-void RejectionMemory::remember(const Key& k, Reason r, const Watch& watch) {
+void RejectionMemory::remember(const Key& k, Reason r) {
   // Three quarters full: rebuild, to a table at most half full. (Linear probing stays
   // short at that load.)
   if (4 * (used_ + 1) > 3 * table_.size()) rebuild();
   Entry e;
   e.time = clock_;
-  e.watch = watch;
   e.v = k.v;
   e.op = k.op;
   e.reason = r;
@@ -261,8 +266,14 @@ void Remesher<D>::in_pass(Pass pass, Reason r) {
 
 template <int D>
 bool Remesher<D>::recalled(const RejectionMemory::Key& k, Reason& r) {
+  return recalled(k, RejectionMemory::watch_of(k), r);
+}
+
+template <int D>
+bool Remesher<D>::recalled(const RejectionMemory::Key& k, const RejectionMemory::Watch& watch,
+                           Reason& r) {
   if (!remembering() || !open_.empty()) return false;
-  r = memory_.recall(k);
+  r = memory_.recall(k, watch);
   if (r == Reason::ok) return false;
   if (cfg_.check_rejection_memory) {
     // Try it anyway; remembered() then compares the verdict with the one recalled.
@@ -278,12 +289,6 @@ bool Remesher<D>::recalled(const RejectionMemory::Key& k, Reason& r) {
 // touched vertices' stars (not_injective) look further, so they are never remembered.
 template <int D>
 Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r) {
-  return remembered(k, r, RejectionMemory::watch_of(k));
-}
-
-template <int D>
-Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r,
-                               const RejectionMemory::Watch& watch) {
   if (recall_check_.pending && recall_check_.key == k) {
     recall_check_.pending = false;
     if (r != recall_check_.reason)
@@ -294,7 +299,7 @@ Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r,
   }
   if (remembering() && open_.empty() && r != Reason::ok && r != Reason::link_condition &&
       r != Reason::not_injective)
-    memory_.remember(k, r, watch);
+    memory_.remember(k, r);
   return r;
 }
 
@@ -487,20 +492,20 @@ bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const
 }
 
 // The passes (passes.cpp) instantiate the class; these are the members defined here.
-#define REVMESH_REMESHER_MEMBERS(D)                                                         \
-  template double Remesher<D>::worst_goodness(const std::vector<EId>&) const;               \
-  template bool Remesher<D>::is_bad_goodness(double) const;                                 \
-  template void Remesher<D>::note(Op, Reason);                                              \
-  template void Remesher<D>::in_pass(Pass, Reason);                                         \
-  template bool Remesher<D>::recalled(const RejectionMemory::Key&, Reason&);                \
-  template Reason Remesher<D>::remembered(const RejectionMemory::Key&, Reason);             \
-  template Reason Remesher<D>::remembered(const RejectionMemory::Key&, Reason,              \
-                                          const RejectionMemory::Watch&);                   \
-  template void Remesher<D>::touch(const Footprint<D>&);                                    \
-  template void Remesher<D>::flush_piece(Open&);                                            \
-  template Reason Remesher<D>::attempt(Op, FunctionRef<Reason()>, bool);                    \
-  template Reason Remesher<D>::judge(const Footprint<D>&, bool);                            \
-  template bool Remesher<D>::interpolate_material(const std::vector<EId>&, const Point<D>&, \
+#define REVMESH_REMESHER_MEMBERS(D)                                                               \
+  template double Remesher<D>::worst_goodness(const std::vector<EId>&) const;                     \
+  template bool Remesher<D>::is_bad_goodness(double) const;                                       \
+  template void Remesher<D>::note(Op, Reason);                                                    \
+  template void Remesher<D>::in_pass(Pass, Reason);                                               \
+  template bool Remesher<D>::recalled(const RejectionMemory::Key&, Reason&);                      \
+  template bool Remesher<D>::recalled(const RejectionMemory::Key&, const RejectionMemory::Watch&, \
+                                      Reason&);                                                   \
+  template Reason Remesher<D>::remembered(const RejectionMemory::Key&, Reason);                   \
+  template void Remesher<D>::touch(const Footprint<D>&);                                          \
+  template void Remesher<D>::flush_piece(Open&);                                                  \
+  template Reason Remesher<D>::attempt(Op, FunctionRef<Reason()>, bool);                          \
+  template Reason Remesher<D>::judge(const Footprint<D>&, bool);                                  \
+  template bool Remesher<D>::interpolate_material(const std::vector<EId>&, const Point<D>&,       \
                                                   Point<D>&) const;
 REVMESH_REMESHER_MEMBERS(2)
 REVMESH_REMESHER_MEMBERS(3)

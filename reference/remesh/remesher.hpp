@@ -187,10 +187,16 @@ class RejectionMemory {
   /// The key's own vertices as its watch.
   static Watch watch_of(const Key& k) { return {k.v[0], k.v[1], k.v[2], kNone}; }
   /// The reason k was rejected for, if it was and nothing it depends on changed since;
-  /// else Reason::ok (try it).
-  Reason recall(const Key& k) const;
-  /// Remembers that k was rejected for r now, as long as the stars of `watch` stay unchanged.
-  void remember(const Key& k, Reason r, const Watch& watch);
+  /// else Reason::ok (try it). The verdict depends on the stars of the key's own vertices.
+  Reason recall(const Key& k) const { return recall(k, watch_of(k)); }
+  /// The same for a verdict that depends on the stars of `watch`, which the operation
+  /// names again at each attempt (so the memory need not store them): vertices it finds
+  /// from the key, such as the two apexes of a face. If they are not the ones it found
+  /// when it was rejected, one of their stars changed since (a new apex is in a new
+  /// element on the face), and the rejection is not recalled.
+  Reason recall(const Key& k, const Watch& watch) const;
+  /// Remembers that k was rejected for r now.
+  void remember(const Key& k, Reason r);
   /// The star of v changed now.
   void touch(VId v);
   /// A new step: forget every rejection (the deformation moved the world).
@@ -205,18 +211,18 @@ class RejectionMemory {
   void tick() { ++clock_; }
   /// The table's size in entries (at most kMaxSlots).
   std::size_t slots() const { return table_.size(); }
-  /// The table's largest size in entries (1.3 MB). A rejection forgotten for want of room
+  /// The table's largest size in entries (786 KB). A rejection forgotten for want of room
   /// is only tried again, and rejected again: the work grows a little, the result stays
   /// the same. (Without a cap the table grew with the step's rejections: 10 MB, a third
   /// of the heap, on a 144,000-tet bar.)
   static constexpr std::size_t kMaxSlots = std::size_t{1} << 15;
 
  private:
-  // 40 bytes (the key flattened, so that op and reason share one word's padding): the
-  // table is the largest allocation of a run on a large mesh.
+  // 24 bytes (the key flattened, so that op and reason share one word's padding; no
+  // watch, which the caller names at each recall): the table is the largest allocation
+  // of a run on a large mesh.
   struct Entry {
     std::uint64_t time = 0;  ///< 0: empty slot
-    Watch watch{};
     std::array<VId, 3> v{};
     Op op{};
     Reason reason = Reason::ok;
@@ -224,7 +230,7 @@ class RejectionMemory {
   };
 
   static std::size_t hash(const Key& k);
-  bool recallable(const Entry& e) const;
+  bool recallable(const Entry& e, const Watch& watch) const;
   void insert(const Entry& e);
   void rebuild();
   std::vector<std::uint64_t> changed_;  ///< per vertex slot
@@ -488,9 +494,11 @@ class Remesher {
   void in_pass(Pass pass, Reason r);
   // The rejection memory, consulted and fed only at top level: inside an operation the
   // mesh holds changes that may yet be rolled back. recalled() counts a skip.
+  // A verdict on the stars of the key's own vertices, or (with `watch`) on those of the
+  // vertices named (RejectionMemory::recall).
   bool recalled(const RejectionMemory::Key& k, Reason& r);
+  bool recalled(const RejectionMemory::Key& k, const RejectionMemory::Watch& watch, Reason& r);
   Reason remembered(const RejectionMemory::Key& k, Reason r);
-  Reason remembered(const RejectionMemory::Key& k, Reason r, const RejectionMemory::Watch& watch);
   // A kept top-level change: the stars of every vertex it touched changed now.
   void touch(const Footprint<D>& fp);
   void merge_touched(std::vector<EId>& A) const;

@@ -199,7 +199,7 @@ TEST(RejectionMemory, StaysWithinItsCapAndKeepsTheNewest) {
   const int n = 3 * static_cast<int>(RejectionMemory::kMaxSlots);
   auto key = [](int i) { return RejectionMemory::Key{Op::smoothing, {i, kNone, kNone}}; };
   for (int i = 0; i < n; ++i) {
-    mem.remember(key(i), Reason::no_improvement, RejectionMemory::watch_of(key(i)));
+    mem.remember(key(i), Reason::no_improvement);
     mem.tick();
     ASSERT_LE(mem.slots(), RejectionMemory::kMaxSlots);
   }
