@@ -165,7 +165,7 @@ Reason RejectionMemory::recall(const Key& k, const Watch& watch) const {
 }
 
 void RejectionMemory::insert(const Entry& entry) {
-  static_assert(sizeof(Entry) == 24);
+  static_assert(sizeof(Entry) == 20);
   const Key key{entry.op, entry.v};
   const std::size_t mask = table_.size() - 1;
   for (std::size_t i = hash(key) & mask;; i = (i + 1) & mask) {
@@ -192,9 +192,9 @@ void RejectionMemory::rebuild() {
   for (const Entry& e : old) live += live_entry(e);
   // At the cap, the newest quarter of the cap is kept (by time; entries of the same time
   // go together, so perhaps fewer).
-  std::uint64_t keep_after = 0;
+  std::uint32_t keep_after = 0;
   if (2 * (live + 1) > kMaxSlots) {
-    std::vector<std::uint64_t> times;
+    std::vector<std::uint32_t> times;
     times.reserve(live);
     for (const Entry& e : old)
       if (live_entry(e)) times.push_back(e.time);
@@ -213,6 +213,7 @@ void RejectionMemory::rebuild() {
 }
 
 void RejectionMemory::remember(const Key& k, Reason r) {
+  if (clock_ == kLastTime) return;  // the clock has stopped (tick())
   // Three quarters full: rebuild, to a table at most half full. (Linear probing stays
   // short at that load.)
   if (4 * (used_ + 1) > 3 * table_.size()) rebuild();

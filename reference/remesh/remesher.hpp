@@ -200,29 +200,37 @@ class RejectionMemory {
   /// The star of v changed now.
   void touch(VId v);
   /// A new step: forget every rejection (the deformation moved the world).
-  void new_step() { forget_before_ = ++clock_; }
+  void new_step() {
+    tick();
+    forget_before_ = clock_;
+  }
   /// Forgets every rejection and gives the table's memory back (it grows again if used).
   void release() {
     table_ = {};
     changed_ = {};
     used_ = 0;
   }
-  /// Committed change: advance the clock (stamps after this are "later").
-  void tick() { ++clock_; }
+  /// Committed change: advance the clock (stamps after this are "later"). The clock is 32
+  /// bits (a run commits far fewer changes); at its end it stops, and with it the memory:
+  /// every star touched from then on is "changed", and nothing more is remembered.
+  void tick() {
+    if (clock_ != kLastTime) ++clock_;
+  }
+  /// The clock's last time (see tick()).
+  static constexpr std::uint32_t kLastTime = 0xffffffffu;
   /// The table's size in entries (at most kMaxSlots).
   std::size_t slots() const { return table_.size(); }
-  /// The table's largest size in entries (786 KB). A rejection forgotten for want of room
+  /// The table's largest size in entries (655 KB). A rejection forgotten for want of room
   /// is only tried again, and rejected again: the work grows a little, the result stays
   /// the same. (Without a cap the table grew with the step's rejections: 10 MB, a third
   /// of the heap, on a 144,000-tet bar.)
   static constexpr std::size_t kMaxSlots = std::size_t{1} << 15;
 
  private:
-  // 24 bytes (the key flattened, so that op and reason share one word's padding; no
-  // watch, which the caller names at each recall): the table is the largest allocation
-  // of a run on a large mesh.
+  // 20 bytes (the key flattened, a 32-bit time, and no watch, which the caller names at
+  // each recall): the table is the largest allocation of a run on a large mesh.
   struct Entry {
-    std::uint64_t time = 0;  ///< 0: empty slot
+    std::uint32_t time = 0;  ///< 0: empty slot
     std::array<VId, 3> v{};
     Op op{};
     Reason reason = Reason::ok;
@@ -233,10 +241,10 @@ class RejectionMemory {
   bool recallable(const Entry& e, const Watch& watch) const;
   void insert(const Entry& e);
   void rebuild();
-  std::vector<std::uint64_t> changed_;  ///< per vertex slot
+  std::vector<std::uint32_t> changed_;  ///< per vertex slot
   std::vector<Entry> table_;            ///< open addressing, linear probing
   std::size_t used_ = 0;
-  std::uint64_t clock_ = 1, forget_before_ = 1;
+  std::uint32_t clock_ = 1, forget_before_ = 1;
 };
 
 /// The boundary neighbours u of v whose edge v-u is a crease (3D): its two boundary facets

@@ -211,6 +211,24 @@ TEST(RejectionMemory, StaysWithinItsCapAndKeepsTheNewest) {
   EXPECT_EQ(mem.recall(key(n - 1)), Reason::ok);
 }
 
+// The memory's clock is 32 bits. At its end it stops: nothing more is remembered (a star
+// touched later could not be told from one touched before), and what was remembered is
+// still recalled only while its stars stay unchanged.
+TEST(RejectionMemory, AtTheEndOfItsClockItStopsRemembering) {
+  RejectionMemory mem;
+  const RejectionMemory::Key k{Op::smoothing, {7, kNone, kNone}};
+  const RejectionMemory::Key later{Op::smoothing, {8, kNone, kNone}};
+  mem.remember(k, Reason::no_improvement);
+  mem.tick();
+  ASSERT_EQ(mem.recall(k), Reason::no_improvement);
+  for (std::uint64_t i = 0; i < (std::uint64_t{1} << 32); ++i) mem.tick();  // to the end, and on
+  EXPECT_EQ(mem.recall(k), Reason::no_improvement);
+  mem.remember(later, Reason::no_improvement);
+  EXPECT_EQ(mem.recall(later), Reason::ok);
+  mem.touch(7);
+  EXPECT_EQ(mem.recall(k), Reason::ok);
+}
+
 TEST(RunEndToEnd, CompressRemovesElements) {
   const fs::path dir = scratch("compress_count");
   RunOptions o;
