@@ -161,7 +161,7 @@ Touched<D> touched_since(const Mesh<D>& m, std::size_t begin) {
   std::vector<bool> element_in(static_cast<std::size_t>(m.element_slots()));
   auto once = [](std::vector<bool>& in, std::vector<std::int32_t>& list, std::int32_t id) {
     const auto k = static_cast<std::size_t>(id);
-    if (k >= in.size()) in.resize(k + 1);  // (not for a journal range of the current mesh)
+    if (k >= in.size()) in.resize(k + 1);  // (defensive: the range's ids are slots of m)
     if (in[k]) return;
     in[k] = true;
     list.push_back(id);
@@ -187,8 +187,7 @@ Touched<D> touched_since(const Mesh<D>& m, std::size_t begin) {
         break;
     }
   }
-  std::sort(moved_list.begin(), moved_list.end());
-  for (VId v : moved_list) {
+  for (VId v : moved_list) {  // (in any order: the lists are sorted below)
     if (!m.vertex_alive(v)) continue;
     for (EId e : m.incident(v)) {
       once(element_in, t.elements, e);

@@ -181,11 +181,11 @@ void RejectionMemory::rebuild() {
   std::vector<Entry> old;
   old.swap(table_);
   // Only what can still be recalled is kept: entries of an earlier step, or whose key's
-  // stars changed since, never answer again. A face removal's verdict watches the face's
-  // apexes, which the table does not store: its entries stay until the step ends.
+  // stars changed since, never answer again. An entry that watched other vertices (a face
+  // removal's apexes, which the table does not store) stays until the step ends.
   auto live_entry = [&](const Entry& e) {
     if (e.time == 0) return false;
-    if (e.op == Op::multi_face_removal) return e.time >= forget_before_;
+    if (!e.watches_key) return e.time >= forget_before_;
     return recallable(e, watch_of(Key{e.op, e.v}));
   };
   std::size_t live = 0;
@@ -212,7 +212,7 @@ void RejectionMemory::rebuild() {
     if (e.time > keep_after && live_entry(e)) insert(e);
 }
 
-void RejectionMemory::remember(const Key& k, Reason r) {
+void RejectionMemory::remember(const Key& k, Reason r, const Watch& watch) {
   if (clock_ == kLastTime) return;  // the clock has stopped (tick())
   // Three quarters full: rebuild, to a table at most half full. (Linear probing stays
   // short at that load.)
@@ -222,6 +222,7 @@ void RejectionMemory::remember(const Key& k, Reason r) {
   e.v = k.v;
   e.op = k.op;
   e.reason = r;
+  e.watches_key = watch == watch_of(k);
   insert(e);
 }
 
@@ -290,6 +291,12 @@ bool Remesher<D>::recalled(const RejectionMemory::Key& k, const RejectionMemory:
 // touched vertices' stars (not_injective) look further, so they are never remembered.
 template <int D>
 Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r) {
+  return remembered(k, r, RejectionMemory::watch_of(k));
+}
+
+template <int D>
+Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r,
+                               const RejectionMemory::Watch& watch) {
   if (recall_check_.pending && recall_check_.key == k) {
     recall_check_.pending = false;
     if (r != recall_check_.reason)
@@ -300,7 +307,7 @@ Reason Remesher<D>::remembered(const RejectionMemory::Key& k, Reason r) {
   }
   if (remembering() && open_.empty() && r != Reason::ok && r != Reason::link_condition &&
       r != Reason::not_injective)
-    memory_.remember(k, r);
+    memory_.remember(k, r, watch);
   return r;
 }
 
@@ -502,6 +509,8 @@ bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const
   template bool Remesher<D>::recalled(const RejectionMemory::Key&, const RejectionMemory::Watch&, \
                                       Reason&);                                                   \
   template Reason Remesher<D>::remembered(const RejectionMemory::Key&, Reason);                   \
+  template Reason Remesher<D>::remembered(const RejectionMemory::Key&, Reason,                    \
+                                          const RejectionMemory::Watch&);                         \
   template void Remesher<D>::touch(const Footprint<D>&);                                          \
   template void Remesher<D>::flush_piece(Open&);                                                  \
   template Reason Remesher<D>::attempt(Op, FunctionRef<Reason()>, bool);                          \

@@ -195,8 +195,10 @@ class RejectionMemory {
   /// when it was rejected, one of their stars changed since (a new apex is in a new
   /// element on the face), and the rejection is not recalled.
   Reason recall(const Key& k, const Watch& watch) const;
-  /// Remembers that k was rejected for r now.
-  void remember(const Key& k, Reason r);
+  /// Remembers that k was rejected for r now, a verdict on the stars of `watch`.
+  void remember(const Key& k, Reason r, const Watch& watch);
+  /// The same for a verdict on the stars of the key's own vertices.
+  void remember(const Key& k, Reason r) { remember(k, r, watch_of(k)); }
   /// The star of v changed now.
   void touch(VId v);
   /// A new step: forget every rejection (the deformation moved the world).
@@ -234,6 +236,7 @@ class RejectionMemory {
     std::array<VId, 3> v{};
     Op op{};
     Reason reason = Reason::ok;
+    bool watches_key = true;  ///< the verdict watched the key's own vertices
     bool holds(const Key& k) const { return op == k.op && v == k.v; }
   };
 
@@ -507,6 +510,7 @@ class Remesher {
   bool recalled(const RejectionMemory::Key& k, Reason& r);
   bool recalled(const RejectionMemory::Key& k, const RejectionMemory::Watch& watch, Reason& r);
   Reason remembered(const RejectionMemory::Key& k, Reason r);
+  Reason remembered(const RejectionMemory::Key& k, Reason r, const RejectionMemory::Watch& watch);
   // A kept top-level change: the stars of every vertex it touched changed now.
   void touch(const Footprint<D>& fp);
   void merge_touched(std::vector<EId>& A) const;

@@ -125,7 +125,7 @@ Reason Remesher<3>::remove_face(VId a, VId b, VId c) {
   const Op op = tree.size() == 1 ? Op::flip23 : Op::multi_face_removal;
   auto refuse = [&](Reason r) {
     note(op, r);
-    return remembered(key, r);
+    return remembered(key, r, watch);
   };
   // The stop tets: orientation first (material, then world), then the goodness.
   const double kNo = -std::numeric_limits<double>::infinity();
@@ -167,7 +167,7 @@ Reason Remesher<3>::remove_face(VId a, VId b, VId c) {
   }
   if (!(tree[0].value > worst_of(m_, measure_, removed))) {
     note(chosen_op, Reason::no_improvement);
-    return remembered(key, Reason::no_improvement);
+    return remembered(key, Reason::no_improvement, watch);
   }
   const VId pq[2] = {p, q};
   if (m_.any_element_containing(pq, 2)) {
@@ -179,11 +179,14 @@ Reason Remesher<3>::remove_face(VId a, VId b, VId c) {
     for (int e = 0; e < 3; ++e)
       if (e != tree[k].entry && !tree[k].extend[e])
         made.push_back({tree[k].g[e], tree[k].g[(e + 1) % 3], q, p});
-  return remembered(key, attempt(chosen_op, [&] {
-                      for (EId t : removed) m_.remove_element(t);
-                      for (const auto& t : made) m_.add_element(t);
-                      return Reason::ok;
-                    }));
+  return remembered(key,
+                    attempt(chosen_op,
+                            [&] {
+                              for (EId t : removed) m_.remove_element(t);
+                              for (const auto& t : made) m_.add_element(t);
+                              return Reason::ok;
+                            }),
+                    watch);
 }
 
 }  // namespace revmesh
