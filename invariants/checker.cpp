@@ -221,9 +221,9 @@ void add_orientation_violation(CheckReport& r, const CheckOptions& opt, Space sp
 }  // namespace
 
 template <int D>
-bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding);
+bool star_winding(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp, int& winding);
 template <int D>
-bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+bool star_winding_memo(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp,
                        int& winding, OrientationMemo<D>* memo);
 
 namespace {
@@ -409,12 +409,12 @@ void check_winding(const Mesh<D>& m, VId v, const CheckOptions& opt, CheckReport
 // Winding number of the link of v around v in space sp (see check_star). Returns false
 // if it cannot be decided because a star element is degenerate.
 template <int D>
-bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding) {
+bool star_winding(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp, int& winding) {
   return star_winding_memo<D>(m, v, star, sp, winding, nullptr);
 }
 
 template <int D>
-bool star_winding_of_positive(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+bool star_winding_of_positive(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp,
                               int& winding) {
   // Try the centroids of the star elements in turn until one gives a generic ray.
   for (std::size_t t = 0; t < star.size(); ++t) {
@@ -460,7 +460,7 @@ bool star_winding_of_positive(const Mesh<D>& m, VId v, const std::vector<EId>& s
 }
 
 template <int D>
-bool star_winding_memo(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+bool star_winding_memo(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp,
                        int& winding, OrientationMemo<D>* memo) {
   // Only a star of positive elements is judged: a non-positive element is already a
   // violation of I1 / I2 of its own, and with one the winding says nothing new.
@@ -1560,8 +1560,8 @@ pred::ExactMeasure total_measure(const Mesh<D>& m, Space s) {
   template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                           \
   template bool exactly_flat<D>(const std::vector<const double*>&);                              \
   template bool on_flat_pieces<D>(const std::vector<const double*>&);                            \
-  template bool star_winding<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, int&);      \
-  template bool star_winding_of_positive<D>(const Mesh<D>&, VId, const std::vector<EId>&, Space, \
+  template bool star_winding<D>(const Mesh<D>&, VId, std::span<const EId>, Space, int&);         \
+  template bool star_winding_of_positive<D>(const Mesh<D>&, VId, std::span<const EId>, Space,    \
                                             int&);
 REVMESH_INSTANTIATE(2)
 REVMESH_INSTANTIATE(3)

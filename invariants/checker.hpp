@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -218,12 +219,12 @@ bool on_flat_pieces(const std::vector<const double*>& pts);
 /// injective interior vertex. `star` is v's star (Mesh::incident(v)); on true, `winding`
 /// holds the number.
 template <int D>
-bool star_winding(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp, int& winding);
+bool star_winding(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp, int& winding);
 /// star_winding() for a star whose elements the caller has already found positive in sp
 /// (the per-step check orients every element first): the same answer, without orienting
 /// them again. Its answer means nothing if one of them is not positive.
 template <int D>
-bool star_winding_of_positive(const Mesh<D>& m, VId v, const std::vector<EId>& star, Space sp,
+bool star_winding_of_positive(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp,
                               int& winding);
 
 /// Exact sum of the signed measures of all alive elements in one space (the quantity I4

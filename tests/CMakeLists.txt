@@ -19,7 +19,8 @@ target_include_directories(test_chebyshev PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_chebyshev PROPERTIES LABELS property DISCOVERY_TIMEOUT 60
   ENVIRONMENT "RC_PARAMS=seed=20261216 max_success=20000 verbose_progress=0")
 revmesh_test(test_io unit reference/io/test_io.cpp)
-revmesh_test(test_mesh unit reference/mesh/test_mesh.cpp reference/mesh/test_quality.cpp)
+revmesh_test(test_mesh unit reference/mesh/test_mesh.cpp reference/mesh/test_quality.cpp
+             reference/mesh/test_incidence.cpp)
 revmesh_test(test_checker unit invariants/test_checker.cpp)
 revmesh_test(test_ops2d unit reference/remesh/test_ops2d.cpp)
 revmesh_test(test_ops3d unit reference/remesh/test_ops3d.cpp)

@@ -15,10 +15,12 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "reference/mesh/incidence.hpp"
 #include "reference/mesh/journal.hpp"
 #include "reference/mesh/types.hpp"
 
@@ -91,8 +93,9 @@ class Mesh {
   /// Element across the facet opposite local vertex i of e, or kNone (boundary, or a
   /// facet shared by more than two elements in a broken input).
   EId neighbor(EId e, int i) const { return adjacency_[e][i]; }
-  /// Elements containing v (its star), sorted by id.
-  const std::vector<EId>& incident(VId v) const { return incident_[v]; }
+  /// Elements containing v (its star), sorted by id. Valid until the mesh next changes
+  /// (any mutator may move the lists: copy it first to keep it across a change).
+  std::span<const EId> incident(VId v) const { return incident_[v]; }
   /// Local index of vertex v in element e, or -1.
   int local_index(EId e, VId v) const {
     for (int i = 0; i < kVerts; ++i)
@@ -196,7 +199,7 @@ class Mesh {
   std::vector<std::uint8_t> vertex_alive_;
   std::vector<Simplex<D>> elements_;  // [0] == kNone marks a free slot
   std::vector<std::array<EId, D + 1>> adjacency_;
-  std::vector<std::vector<EId>> incident_;
+  Incidence incident_;
   std::vector<VId> free_vertices_;
   std::vector<EId> free_elements_;
   Journal<D> journal_;

@@ -49,20 +49,21 @@ Mesh<D> Mesh<D>::from_soup(std::vector<Point<D>> world, std::vector<Point<D>> ma
   detail::make_room(m.world_, nv + 1);
   detail::make_room(m.material_, nv + 1);
   detail::make_room(m.vertex_alive_, nv + 1);
-  detail::make_room(m.incident_, nv + 1);
+  m.incident_.make_room(nv + 1);
   detail::make_room(m.elements_, m.elements_.size() + 1);
   m.vertex_alive_.assign(nv, 1);
-  m.incident_.resize(nv);
-  // Incidence: pushing in id order keeps every list sorted. Count first to allocate once.
+  // Incidence: appending in id order keeps every list sorted. Count first to lay the
+  // lists out once, each with room for exactly its elements.
   std::vector<std::int32_t> count(nv, 0);
   for (const auto& s : m.elements_)
-    for (int i = 0; i < kVerts; ++i) ++count[s[i]];
-  for (std::size_t v = 0; v < nv; ++v) m.incident_[v].reserve(count[v]);
+    for (int i = 0; i < kVerts; ++i)
+      if (std::find(s.begin(), s.begin() + i, s[i]) == s.begin() + i) ++count[s[i]];
+  m.incident_.build(count);
   for (EId e = 0; e < m.element_slots(); ++e) {
     const auto& s = m.elements_[e];
     for (int i = 0; i < kVerts; ++i) {
-      auto& list = m.incident_[s[i]];
-      if (list.empty() || list.back() != e) list.push_back(e);  // repeated vertex: once
+      const auto list = m.incident_[s[i]];
+      if (list.empty() || list.back() != e) m.incident_.append(s[i], e);  // repeated vertex: once
     }
   }
   // Adjacency: a facet held by exactly two elements links them. Each facet's holders are
@@ -187,20 +188,8 @@ VId Mesh<D>::fewest_incident(const Facet<D>& f) const {
 template <int D>
 void Mesh<D>::link(EId e) {
   const auto& s = elements_[e];
-  for (int i = 0; i < kVerts; ++i) {
-    auto& list = incident_[s[i]];
-    auto it = std::lower_bound(list.begin(), list.end(), e);
-    if (it != list.end() && *it == e) continue;
-    // A full list grows by a few entries, not by doubling: most lists are built to their
-    // exact size, and one more element would double each of them (a quarter of the lists'
-    // memory at the peak of a run on a 144,000-tet bar).
-    if (list.size() == list.capacity()) {
-      const auto at = it - list.begin();
-      list.reserve(list.size() + std::max<std::size_t>(4, list.size() / 8));
-      it = list.begin() + at;
-    }
-    list.insert(it, e);
-  }
+  // (A full list grows by a few entries, not by doubling: Incidence::insert.)
+  for (int i = 0; i < kVerts; ++i) incident_.insert(s[i], e);
   // An element with a repeated vertex (broken input) has no neighbours.
   if (has_repeated_vertex<D>(s)) return;
   // Re-derive the adjacency of each facet of e from scratch: the facet's elements, found
@@ -232,14 +221,8 @@ void Mesh<D>::link(EId e) {
 template <int D>
 void Mesh<D>::unlink(EId e) {
   const auto s = elements_[e];
-  for (int i = 0; i < kVerts; ++i) {
-    auto& list = incident_[s[i]];
-    auto it = std::lower_bound(list.begin(), list.end(), e);
-    if (it != list.end() && *it == e) list.erase(it);
-    // A list that shrank to a quarter of its room gives the rest back (a contraction
-    // grows the kept vertex's list, later operations shrink it again).
-    if (list.capacity() >= 32 && 4 * list.size() <= list.capacity()) list.shrink_to_fit();
-  }
+  // (A list that shrank to a quarter of its room gives the rest back: Incidence::erase.)
+  for (int i = 0; i < kVerts; ++i) incident_.erase(s[i], e);
   for (int i = 0; i < kVerts; ++i) {
     const Facet<D> f = facet(e, i);
     const EId g = adjacency_[e][i];
@@ -314,7 +297,7 @@ void Mesh<D>::grow_vertex_arrays() {
   detail::make_room(world_, n);
   detail::make_room(material_, n);
   detail::make_room(vertex_alive_, n);
-  detail::make_room(incident_, n);
+  incident_.make_room(n);
 }
 
 template <int D>
@@ -327,7 +310,7 @@ VId Mesh<D>::add_vertex(const Point<D>& w, const Point<D>& m) {
     world_.push_back(w);
     material_.push_back(m);
     vertex_alive_.push_back(1);
-    incident_.emplace_back();
+    incident_.push_slot();
   } else {
     v = free_vertices_.back();
     free_vertices_.pop_back();
@@ -348,7 +331,7 @@ VId Mesh<D>::add_vertex_at(VId id, const Point<D>& w, const Point<D>& m) {
     world_.push_back(w);
     material_.push_back(m);
     vertex_alive_.push_back(1);
-    incident_.emplace_back();
+    incident_.push_slot();
     journal_.push(RecordKind::add_vertex, id, true);
     return id;
   }
@@ -367,7 +350,7 @@ VId Mesh<D>::add_vertex_at(VId id, const Point<D>& w, const Point<D>& m) {
 template <int D>
 void Mesh<D>::remove_vertex(VId v) {
   if (!incident_[v].empty()) throw std::logic_error("remove_vertex: vertex still in use");
-  std::vector<EId>().swap(incident_[v]);  // a dead vertex holds no room for a list
+  incident_.release(v);  // a dead vertex holds no room for a list
   const Point<D> both[2] = {world_[v], material_[v]};
   journal_.push(RecordKind::remove_vertex, v, both, 2);
   // A free slot always holds zeros, so that reusing and undoing leaves no trace.
@@ -418,7 +401,7 @@ void Mesh<D>::undo_to(std::size_t mark) {
           world_.pop_back();
           material_.pop_back();
           vertex_alive_.pop_back();
-          incident_.pop_back();
+          incident_.pop_slot();
         } else {
           world_[r.id].fill(0.0);
           material_[r.id].fill(0.0);

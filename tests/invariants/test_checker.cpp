@@ -161,7 +161,8 @@ TEST(Checker, InteriorVertexMovedAcrossItsLink) {
 TEST(Checker, LocalCheckSeesTheSameBreakage) {
   auto m = fixtures::grid2(3, 3);
   m.set_world(5, {10, 10});
-  const auto r = check_local(m, m.incident(5));
+  const auto star = m.incident(5);
+  const auto r = check_local(m, std::vector<EId>(star.begin(), star.end()));
   EXPECT_TRUE(r.has(Invariant::I2_world));
   EXPECT_TRUE(check_local(fixtures::grid2(3, 3), {0, 1, 2}).ok());
 }
@@ -200,10 +201,7 @@ namespace revmesh {
 // Corrupts a mesh's derived structures, which no mutator would ever do.
 template <int D>
 struct MeshTestAccess {
-  static void drop_from_incidence(Mesh<D>& m, VId v, EId e) {
-    auto& list = m.incident_[v];
-    list.erase(std::find(list.begin(), list.end(), e));
-  }
+  static void drop_from_incidence(Mesh<D>& m, VId v, EId e) { m.incident_.erase(v, e); }
   static void set_neighbor(Mesh<D>& m, EId e, int i, EId g) { m.adjacency_[e][i] = g; }
 };
 }  // namespace revmesh
@@ -516,7 +514,8 @@ Mesh<2> polar_disc(bool world_twice, bool material_twice) {
 // a come back with a instead of b, a moves to `to` (both spaces), b dies.
 Footprint<2> contract(Mesh<2>& m, VId b, VId a, const Point<2>& to) {
   const auto mark = m.mark();
-  const std::vector<EId> star = m.incident(b);
+  const auto list = m.incident(b);
+  const std::vector<EId> star(list.begin(), list.end());
   std::vector<Simplex<2>> back;
   for (EId e : star) {
     Simplex<2> s = m.element(e);

@@ -242,7 +242,8 @@ Reason Remesher<3>::insert_stars(const std::vector<Star>& stars) {
         for (VId cv : centres) {
           if (!m_.vertex_alive(cv)) continue;
           smooth_vertex(cv);
-          std::vector<EId> A = m_.incident(cv);
+          const auto star = m_.incident(cv);
+          std::vector<EId> A(star.begin(), star.end());
           for (int round = 0; round < 2; ++round)
             if (!topological_pass(A)) break;
         }

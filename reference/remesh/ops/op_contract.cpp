@@ -172,7 +172,8 @@ Reason Remesher<D>::contract_edge(VId keep, VId gone) {
     return remembered(key, why);
   }
   return remembered(key, attempt(op, [&] {
-                      const std::vector<EId> star = m_.incident(gone);  // copy: changes below
+                      const auto list = m_.incident(gone);
+                      const std::vector<EId> star(list.begin(), list.end());  // copy: changes below
                       std::vector<Simplex<D>> reattached;
                       for (EId e : star) {
                         Simplex<D> s = m_.element(e);

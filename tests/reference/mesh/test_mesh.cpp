@@ -2,6 +2,7 @@
 // mutator undoes bit-for-bit; transactions nest).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "fixtures.hpp"
@@ -17,8 +18,8 @@ TEST(Mesh, QuadAdjacencyAndIncidence) {
   EXPECT_EQ(m.neighbor(0, 1), 1);
   EXPECT_EQ(m.neighbor(1, 2), 0);
   EXPECT_EQ(m.neighbor(0, 0), kNone);
-  EXPECT_EQ(m.incident(0), (std::vector<EId>{0, 1}));
-  EXPECT_EQ(m.incident(1), (std::vector<EId>{0}));
+  EXPECT_TRUE(std::ranges::equal(m.incident(0), std::vector<EId>{0, 1}));
+  EXPECT_TRUE(std::ranges::equal(m.incident(1), std::vector<EId>{0}));
   EXPECT_TRUE(m.is_boundary_vertex(0));
   EXPECT_EQ(m.elements_around_edge(0, 2), (std::vector<EId>{0, 1}));
   EXPECT_EQ(m.vertex_neighbors(0), (std::vector<VId>{1, 2, 3}));
