@@ -154,13 +154,15 @@ Reason Remesher<3>::remove_face(VId a, VId b, VId c) {
   }
   if (!(tree[0].value > kNo)) return refuse(Reason::not_convex);
   // The faces chosen, and the worst of the tets they remove.
-  std::vector<int> chosen = {0};
+  thread_local std::vector<int> chosen;  // (scratch, like the tree: no allocation per try)
+  chosen.assign(1, 0);
   for (std::size_t k = 0; k < chosen.size(); ++k)
     for (int e = 0; e < 3; ++e)
       if (e != tree[chosen[k]].entry && tree[chosen[k]].extend[e])
         chosen.push_back(tree[chosen[k]].child[e]);
   const Op chosen_op = chosen.size() == 1 ? Op::flip23 : Op::multi_face_removal;
-  std::vector<EId> removed;
+  thread_local std::vector<EId> removed;
+  removed.clear();
   for (int k : chosen) {
     removed.push_back(tree[k].tp);
     removed.push_back(tree[k].tq);
@@ -174,7 +176,8 @@ Reason Remesher<3>::remove_face(VId a, VId b, VId c) {
     note(chosen_op, Reason::link_condition);
     return Reason::link_condition;  // not remembered: it looks beyond p's and q's stars
   }
-  std::vector<std::array<VId, 4>> made;
+  thread_local std::vector<std::array<VId, 4>> made;
+  made.clear();
   for (int k : chosen)
     for (int e = 0; e < 3; ++e)
       if (e != tree[k].entry && !tree[k].extend[e])

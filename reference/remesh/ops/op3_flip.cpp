@@ -51,10 +51,18 @@ struct EdgeRing {
   std::vector<VId> ring;
 };
 
-EdgeRing edge_ring(const Mesh<3>& m, VId a, VId b) {
-  EdgeRing out;
-  const std::vector<EId> around = m.elements_around_edge(a, b);
-  if (around.size() < 3) return out;
+// Fills out (emptied first) with the ring of a-b. Its vectors, and the scratch here, keep
+// their room from call to call: an edge removal is tried for every edge of every tet of
+// the working set, and allocates nothing once they have grown.
+void edge_ring(const Mesh<3>& m, VId a, VId b, EdgeRing& out) {
+  out.tets.clear();
+  out.ring.clear();
+  thread_local std::vector<EId> around;  // the tets holding a-b, sorted by id
+  thread_local std::vector<char> used;
+  const VId ab[2] = {a, b};
+  around.resize(static_cast<std::size_t>(m.elements_containing(ab, 2, nullptr, 0)));
+  m.elements_containing(ab, 2, around.data(), static_cast<int>(around.size()));
+  if (around.size() < 3) return;
   // (x, y): the other two vertices of tet e, in the order that follows the ring.
   auto others = [&](EId e, VId& x, VId& y) {
     VId o[2];
@@ -67,7 +75,7 @@ EdgeRing edge_ring(const Mesh<3>& m, VId a, VId b) {
       x = o[1], y = o[0];
     }
   };
-  std::vector<char> used(around.size(), 0);
+  used.assign(around.size(), 0);
   VId x, y;
   others(around[0], x, y);
   used[0] = 1;
@@ -87,10 +95,12 @@ EdgeRing edge_ring(const Mesh<3>& m, VId a, VId b) {
       next = q;
       stepped = true;
     }
-    if (!stepped) return {};  // the ring is open: a boundary edge (or a broken mesh)
+    if (!stepped) break;  // the ring is open: a boundary edge (or a broken mesh)
   }
-  if (out.tets.size() != around.size()) return {};
-  return out;
+  if (next != out.ring.front() || out.tets.size() != around.size()) {
+    out.tets.clear();
+    out.ring.clear();
+  }
 }
 
 }  // namespace
@@ -169,7 +179,8 @@ Reason Remesher<3>::remove_edge(VId a, VId b) {
     note(Op::edge_removal, Reason::no_such_edge);
     return remembered(key, Reason::no_such_edge);
   }
-  const EdgeRing er = edge_ring(m_, a, b);
+  thread_local EdgeRing er;  // (scratch: see edge_ring)
+  edge_ring(m_, a, b, er);
   const int n = static_cast<int>(er.ring.size());
   const Op op = n == 3 ? Op::flip32 : Op::edge_removal;
   auto refuse = [&](Reason r) {
@@ -246,8 +257,10 @@ Reason Remesher<3>::remove_edge(VId a, VId b) {
       }
     }
   if (!(best(0, n - 1) > worst_old)) return refuse(Reason::no_improvement);
-  std::vector<std::array<int, 3>> tris;
-  std::vector<std::pair<int, int>> todo = {{0, n - 1}};
+  thread_local std::vector<std::array<int, 3>> tris;  // (scratch)
+  thread_local std::vector<std::pair<int, int>> todo;
+  tris.clear();
+  todo.assign(1, {0, n - 1});
   while (!todo.empty()) {
     const auto [i, j] = todo.back();
     todo.pop_back();
