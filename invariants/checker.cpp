@@ -223,8 +223,8 @@ void add_orientation_violation(CheckReport& r, const CheckOptions& opt, Space sp
 template <int D>
 bool star_winding(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp, int& winding);
 template <int D>
-bool star_winding_memo(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp,
-                       int& winding, OrientationMemo<D>* memo);
+bool star_winding_memo(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp, int& winding,
+                       OrientationMemo<D>* memo);
 
 namespace {
 
@@ -460,8 +460,8 @@ bool star_winding_of_positive(const Mesh<D>& m, VId v, std::span<const EId> star
 }
 
 template <int D>
-bool star_winding_memo(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp,
-                       int& winding, OrientationMemo<D>* memo) {
+bool star_winding_memo(const Mesh<D>& m, VId v, std::span<const EId> star, Space sp, int& winding,
+                       OrientationMemo<D>* memo) {
   // Only a star of positive elements is judged: a non-positive element is already a
   // violation of I1 / I2 of its own, and with one the winding says nothing new.
   for (EId e : star)
@@ -1548,21 +1548,20 @@ pred::ExactMeasure total_measure(const Mesh<D>& m, Space s) {
   return sum;
 }
 
-#define REVMESH_INSTANTIATE(D)                                                                   \
-  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);                       \
-  template CheckReport check_region<D>(const Mesh<D>&, const std::vector<EId>&,                  \
-                                       const std::vector<VId>&, const std::vector<VId>&,         \
-                                       const CheckOptions&);                                     \
-  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&,                   \
-                                      const CheckOptions&);                                      \
-  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&,                   \
-                                          const CheckOptions&);                                  \
-  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                           \
-  template bool exactly_flat<D>(const std::vector<const double*>&);                              \
-  template bool on_flat_pieces<D>(const std::vector<const double*>&);                            \
-  template bool star_winding<D>(const Mesh<D>&, VId, std::span<const EId>, Space, int&);         \
-  template bool star_winding_of_positive<D>(const Mesh<D>&, VId, std::span<const EId>, Space,    \
-                                            int&);
+#define REVMESH_INSTANTIATE(D)                                                           \
+  template CheckReport check_mesh<D>(const Mesh<D>&, const CheckOptions&);               \
+  template CheckReport check_region<D>(const Mesh<D>&, const std::vector<EId>&,          \
+                                       const std::vector<VId>&, const std::vector<VId>&, \
+                                       const CheckOptions&);                             \
+  template CheckReport check_local<D>(const Mesh<D>&, const std::vector<EId>&,           \
+                                      const CheckOptions&);                              \
+  template CheckReport check_operation<D>(const Mesh<D>&, const Footprint<D>&,           \
+                                          const CheckOptions&);                          \
+  template pred::ExactMeasure total_measure<D>(const Mesh<D>&, Space);                   \
+  template bool exactly_flat<D>(const std::vector<const double*>&);                      \
+  template bool on_flat_pieces<D>(const std::vector<const double*>&);                    \
+  template bool star_winding<D>(const Mesh<D>&, VId, std::span<const EId>, Space, int&); \
+  template bool star_winding_of_positive<D>(const Mesh<D>&, VId, std::span<const EId>, Space, int&);
 REVMESH_INSTANTIATE(2)
 REVMESH_INSTANTIATE(3)
 
