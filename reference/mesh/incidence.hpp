@@ -67,9 +67,7 @@ class Incidence {
 
   /// Room for n vertex slots without reallocating the per-slot table (grows it by an
   /// eighth, like the mesh's other per-vertex arrays).
-  void make_room(std::size_t n) {
-    if (lists_.capacity() < n) lists_.reserve(n + n / 8 + 16);
-  }
+  void make_room(std::size_t n) { detail::make_room(lists_, n); }
   /// A new last vertex slot with an empty list.
   void push_slot() { lists_.push_back({}); }
   /// Drops the last vertex slot (its list must be empty).

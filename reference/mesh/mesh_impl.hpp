@@ -19,14 +19,6 @@ bool contains_all(const Simplex<D>& s, const VId* vs, int n) {
   }
   return held == n;
 }
-// Room for n entries in v: a vector too small grows to an eighth more than n, not to
-// twice its size. A mesh that gains a few elements or vertices over its input (the first
-// insertions of a run) then does not carry twice its arrays; nor do the arrays that
-// follow its slots (the checker's memos).
-template <class T>
-void make_room(std::vector<T>& v, std::size_t n) {
-  if (v.capacity() < n) v.reserve(n + n / 8 + 16);
-}
 inline bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }

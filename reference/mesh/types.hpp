@@ -3,7 +3,9 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 /// revmesh: a two-space simplicial mesh with a journal (reference/mesh/), the exact
 /// invariant checker (invariants/), the remesher (reference/remesh/), traces and replay
@@ -63,5 +65,16 @@ Facet<D> facet_of(const Simplex<D>& s, int i) {
 inline const char* space_name(Space s) {
   return s == Space::world ? "world" : "material";
 }
+
+namespace detail {
+/// Room for n entries in v: a vector too small grows to an eighth more than n, not to
+/// twice its size. A mesh that gains a few elements or vertices over its input (the first
+/// insertions of a run) then does not carry twice its arrays; nor do the arrays that
+/// follow its slots (the checker's memos, the incidence lists' table).
+template <class T>
+void make_room(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 8 + 16);
+}
+}  // namespace detail
 
 }  // namespace revmesh

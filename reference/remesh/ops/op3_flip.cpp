@@ -60,8 +60,15 @@ void edge_ring(const Mesh<3>& m, VId a, VId b, EdgeRing& out) {
   thread_local std::vector<EId> around;  // the tets holding a-b, sorted by id
   thread_local std::vector<char> used;
   const VId ab[2] = {a, b};
-  around.resize(static_cast<std::size_t>(m.elements_containing(ab, 2, nullptr, 0)));
-  m.elements_containing(ab, 2, around.data(), static_cast<int>(around.size()));
+  // One scan of the shorter incidence list into the room there is; a second only if the
+  // ring has more tets than any before.
+  around.resize(std::max<std::size_t>(around.capacity(), 16));
+  const int n = m.elements_containing(ab, 2, around.data(), static_cast<int>(around.size()));
+  if (static_cast<std::size_t>(n) > around.size()) {
+    around.resize(static_cast<std::size_t>(n));
+    m.elements_containing(ab, 2, around.data(), n);
+  }
+  around.resize(static_cast<std::size_t>(n));
   if (around.size() < 3) return;
   // (x, y): the other two vertices of tet e, in the order that follows the ring.
   auto others = [&](EId e, VId& x, VId& y) {
