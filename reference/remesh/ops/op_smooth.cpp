@@ -149,6 +149,12 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
       }
       if (!valid) break;
       worst = std::min(worst, measure_.goodness_of(measure_.value_of(w.data(), mat.data())));
+      // Once a move is found, a candidate whose star is already no better cannot replace
+      // it: the rest of its star need not be evaluated (the plan is the same).
+      if (found && !(worst > plan.worst)) {
+        valid = false;
+        break;
+      }
     }
     if (valid && worst > plan.worst) {
       plan.world = world;
