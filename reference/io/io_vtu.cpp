@@ -715,11 +715,6 @@ class VtuReader {
     const ArrayInfo* types = find("Cells", "types", false);
     if (!conn || !offs || !types)
       fail_at(piece_, "Cells need connectivity, offsets and types DataArrays");
-    std::vector<std::int64_t> off = values<std::int64_t>(*offs, nc);
-    std::vector<std::int64_t> ty = values<std::int64_t>(*types, nc);
-    std::int64_t nconn = nc ? off.back() : 0;
-    if (nconn < 0 || nconn > 16 * kMaxCount)
-      fail_array(*offs, "invalid last offset " + std::to_string(nconn));
     std::vector<double> mat;
     if (const ArrayInfo* ma = find("PointData", "material", false)) {
       std::int64_t k = components(*ma);
@@ -739,22 +734,39 @@ class VtuReader {
     auto bad = [&](std::size_t c, const std::string& msg) {
       fail_file(file_, "element " + std::to_string(c) + ": " + msg);
     };
-    // The cells' shapes first, then their vertex ids, checked and stored one by one as they
-    // are decoded: the connectivity is never held as int64 (on a large mesh that copy was
-    // the largest allocation of the whole run).
+    // The cells' shapes first, then their vertex ids, all checked and stored one by one as
+    // they are decoded. Nothing is held as int64: of a cell, its number of vertices (the
+    // difference of two offsets) and its type; the connectivity goes straight into the
+    // tets and triangles (on a large mesh these copies were the largest allocations of
+    // reading, and the connectivity's of the whole run).
+    std::vector<std::uint32_t> size(nc);
+    std::int64_t nconn = 0;  // the last offset, so far
+    each_value<std::int64_t>(
+        *offs, nc, [](std::size_t) {},
+        [&](std::size_t c, std::int64_t end) {
+          if (end < nconn || end - nconn > std::numeric_limits<std::uint32_t>::max())
+            bad(c, "invalid offset " + std::to_string(end));
+          size[c] = static_cast<std::uint32_t>(end - nconn);
+          nconn = end;
+        });
+    if (nconn > 16 * kMaxCount) fail_array(*offs, "invalid last offset " + std::to_string(nconn));
+    std::vector<std::uint8_t> type(nc);
+    each_value<std::int64_t>(
+        *types, nc, [](std::size_t) {},
+        [&](std::size_t c, std::int64_t t) {
+          if (t != 10 && t != 5 && (t < 1 || t > 4))
+            bad(c, "cell type " + std::to_string(t) +
+                       " not supported (5 triangle, 10 tetrahedron; 1-4 skipped)");
+          type[c] = static_cast<std::uint8_t>(t);
+        });
     std::size_t ntets = 0, ntris = 0;
     for (std::size_t c = 0; c < nc; ++c) {
-      const std::int64_t begin = c ? off[c - 1] : 0, end = off[c], n = end - begin, type = ty[c];
-      if (end < begin || end > nconn) bad(c, "invalid offset " + std::to_string(end));
-      if (type == 10) {
-        if (n != 4) bad(c, "tetrahedron with " + std::to_string(n) + " vertices");
+      if (type[c] == 10) {
+        if (size[c] != 4) bad(c, "tetrahedron with " + std::to_string(size[c]) + " vertices");
         ++ntets;
-      } else if (type == 5) {
-        if (n != 3) bad(c, "triangle with " + std::to_string(n) + " vertices");
+      } else if (type[c] == 5) {
+        if (size[c] != 3) bad(c, "triangle with " + std::to_string(size[c]) + " vertices");
         ++ntris;
-      } else if (type < 1 || type > 4) {
-        bad(c, "cell type " + std::to_string(type) +
-                   " not supported (5 triangle, 10 tetrahedron; 1-4 skipped)");
       }
     }
     std::vector<std::int32_t> tris, tets;
@@ -765,15 +777,17 @@ class VtuReader {
     CellNames names;
     const bool named = ntets != nc && ntris != nc;
     if (named) names.tets.reserve(ntets), names.tris.reserve(ntris);
-    std::size_t c = 0;  // the cell of connectivity entry j: off[c - 1] <= j < off[c]
+    // The cell of connectivity entry j: begin <= j < end, its entries.
+    std::size_t c = 0;
+    std::int64_t begin = 0, end = nc ? size[0] : 0;
     each_value<std::int64_t>(
         *conn, static_cast<std::size_t>(nconn), [](std::size_t) {},
         [&](std::size_t j, std::int64_t id) {
           const auto at = static_cast<std::int64_t>(j);
-          while (off[c] <= at) ++c;
-          std::vector<std::int32_t>* out = ty[c] == 10 ? &tets : ty[c] == 5 ? &tris : nullptr;
+          while (end <= at) begin = end, end += size[++c];
+          std::vector<std::int32_t>* out = type[c] == 10 ? &tets : type[c] == 5 ? &tris : nullptr;
           if (!out) return;
-          if (named && at == (c ? off[c - 1] : 0))
+          if (named && at == begin)
             (out == &tets ? names.tets : names.tris).push_back(static_cast<std::int64_t>(c));
           if (id < 0 || id >= npoints_)
             bad(c, "vertex id " + std::to_string(id) + " out of range [0, " +
