@@ -177,6 +177,15 @@ class Mesh {
   /// The same, and the journal's memory is given back (its room stays otherwise: a run
   /// that clears it every step reuses it).
   void release_journal() { journal_.release(); }
+  /// Gives back the facet adjacency and the incidence lists, for a mesh that from now on
+  /// is only read and then destroyed (the end of a run that will not undo, before its
+  /// final mesh is copied out). Afterwards only the elements, the positions, which slots
+  /// are alive and the counts may be read, and the mesh assigned or destroyed: every
+  /// query or change that uses adjacency or incidence is invalid.
+  void release_topology() {
+    adjacency_ = {};
+    incident_ = Incidence();
+  }
 
   /// Bit-for-bit equality of everything, free lists, adjacency and incidence included
   /// (the journal is not compared). Doubles are compared by their bits (so -0.0 != 0.0,

@@ -568,7 +568,10 @@ RunOutcome Driver<D>::run_steps(RunOutcome out, Clock::time_point t_start) {
   // the copy does not set the run's peak (the history stays if undo will need it).
   remesher_.release_memory();
   release_check_memory();
-  if (!o_.undo && !o_.undo_to) m_.release_journal();
+  if (!o_.undo && !o_.undo_to) {
+    m_.release_journal();
+    m_.release_topology();  // the copy below reads only elements and positions
+  }
   {
     const io::RawMesh final_mesh = frame_mesh();
     // Without undo the mesh is not needed any more: it goes before the file is written.

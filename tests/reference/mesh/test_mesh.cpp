@@ -7,6 +7,7 @@
 
 #include "fixtures.hpp"
 #include "predicates/predicates.hpp"
+#include "reference/io/convert.hpp"
 #include "reference/mesh/mesh.hpp"
 
 using namespace revmesh;
@@ -53,6 +54,21 @@ TEST(Mesh, EdgeRingAroundSevenTets) {
     for (int i = 0; i < 4; ++i) interior += m.neighbor(e, i) != kNone;
     EXPECT_EQ(interior, 2) << "each tet of the ring touches its two ring neighbours";
   }
+}
+
+// The end of a run gives the adjacency and incidence back before it copies the final mesh
+// out: the copy must be the same as with them (free slots included, which it skips).
+TEST(Mesh, ReleaseTopologyKeepsWhatACopyReads) {
+  Mesh<3> m = fixtures::grid3(3, 2, 2);
+  for (EId e : {1, 7, 8}) m.remove_element(e);
+  m.clear_journal();
+  const io::RawMesh before = to_raw(m, true);
+  m.release_topology();
+  const io::RawMesh after = to_raw(m, true);
+  EXPECT_EQ(after.cells, before.cells);
+  EXPECT_EQ(after.world, before.world);
+  EXPECT_EQ(after.material, before.material);
+  EXPECT_EQ(m.num_elements(), static_cast<int>(before.cells.size() / 4));
 }
 
 TEST(Journal, EachPrimitiveUndoesBitForBit) {
