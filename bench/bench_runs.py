@@ -6,7 +6,9 @@ Sections (--only, comma-separated; default all but `big`):
            for H in --ladder-h: tets in -> out, user CPU, s/step, us/tet/step,
            attempts/tet, kept/rejected, peak bytes/tet, final worst energy, steps ending
            above d_max, exit code; and the cost exponent (least-squares slope of
-           log CPU over log tets). With --repeat N each bar runs N times (median CPU).
+           log CPU over log tets), beside that of the attempts (kept + rejected), over
+           all the bars and without the smallest. With --repeat N each bar runs N
+           times (median CPU).
   jobs     the thesis's two jobs (twist 180 deg / 360 steps at d_max 50; stretch 1.7x /
            300 steps at d_max 40) on the built-in bar and on a gmsh bar of ~4,000 tets.
   peer     one CGAL tetrahedral_isotropic_remeshing iteration on the same meshes
@@ -165,7 +167,7 @@ def ladder(b, hs, repeat):
               "same in each.)\n")
     print("| bar `--h` " + HEAD)
     print("|---" + RULE)
-    xs, ys = [], []
+    xs, ys, zs = [], [], []
     for h in hs:
         runs = [b.run(f"ladder_h{h}", ["--mesh", b.box(h)]) for _ in range(repeat)]
         cpus = sorted(x["cpu"] for x in runs)
@@ -182,11 +184,19 @@ def ladder(b, hs, repeat):
         print(f"| {h} | " + row, flush=True)
         xs.append(math.log(r["tets_in"]))
         ys.append(math.log(r["cpu"]))
+        zs.append(math.log(max(r["kept"] + r["rejected"], 1)))
     if len(xs) >= 2:
-        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
-        slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+        rest = (f", and {slope_of(xs[1:], zs[1:]):.2f} without the smallest mesh"
+                if len(xs) >= 3 else "")
         print(f"\nCost exponent (least-squares slope of log CPU over log tets, "
-              f"{len(xs)} meshes): **{slope:.2f}**")
+              f"{len(xs)} meshes): **{slope_of(xs, ys):.2f}**; of the attempts (kept + "
+              f"rejected), which take most of a run: {slope_of(xs, zs):.2f}{rest}")
+
+
+def slope_of(xs, ys):
+    """The least-squares slope of ys over xs."""
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
 
 
 JOBS = [
