@@ -202,6 +202,8 @@ int run_options(const py::dict& kw) {
       o.threshold = value.cast<double>();
     else if (k == "iterations")
       o.iterations = value.cast<int>();
+    else if (k == "smoothing_ascent")
+      o.smoothing_ascent = value.cast<bool>();
     else if (k == "verify")
       o.verify = str();
     else if (k == "no_control_mesh")

@@ -148,7 +148,8 @@ def trace_start(points, cells, rest=None):
 
 _RUN_OPTIONS = (
     "mesh deform amount steps move metric dirichlet_reference tet_harmonic threshold "
-    "iterations verify no_control_mesh undo trace seed frames format out retry_rejected quiet"
+    "iterations smoothing_ascent verify no_control_mesh undo trace seed frames format out "
+    "retry_rejected quiet"
 ).split()
 
 
@@ -158,7 +159,7 @@ def run(**options):
     The names are the command's, with ``_`` for ``-``: ``mesh`` (a file, or
     ``"builtin:bar"`` / ``"builtin:rect"``), ``deform``, ``amount``, ``steps``, ``move``,
     ``metric``, ``dirichlet_reference``, ``tet_harmonic``, ``threshold``, ``iterations``,
-    ``verify``, ``no_control_mesh``, ``undo``, ``trace``, ``seed``, ``frames`` (``"all"``,
+    ``smoothing_ascent``, ``verify``, ``no_control_mesh``, ``undo``, ``trace``, ``seed``, ``frames`` (``"all"``,
     ``"none"`` or an int K), ``format`` (``"vtu"``, ``"msh"``, ``"mesh"``), ``out``
     (default ``"out/run"``), ``retry_rejected``, ``quiet`` (default True).
 

@@ -29,6 +29,12 @@ def test_frames_carry_vertex_ids_displacement_and_named_cell_fields(tmp_path):
     assert np.array_equal(g, -e) and (e >= 0).all()
 
 
+def test_smoothing_ascent_is_an_option_of_the_3d_run(tmp_path):
+    r = revmesh.run(mesh="builtin:bar", steps=20, out=tmp_path, frames="none",
+                    smoothing_ascent=True)
+    assert r["exit_code"] == 0 and r["summary"]["smoothing_ascent"] is True
+
+
 @pytest.mark.parametrize("fmt", ["msh", "mesh"])
 def test_other_formats(tmp_path, fmt):
     r = revmesh.run(mesh="builtin:rect", steps=1, out=tmp_path, format=fmt)

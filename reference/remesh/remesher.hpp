@@ -100,8 +100,11 @@ const char* pass_name(Pass p);
 /// What the remesher does and how much it checks (the run's --threshold, --iterations,
 /// --no-control-mesh, --verify).
 struct RemeshConfig {
-  double threshold = 0.5;                 ///< q_min for quality, d_max for energy
-  int iterations = 3;                     ///< N of Algorithm 9
+  double threshold = 0.5;  ///< q_min for quality, d_max for energy
+  int iterations = 3;      ///< N of Algorithm 9
+  /// 3D smoothing: after the line search towards the Chebyshev centre, a few steps of
+  /// steepest ascent of the star's worst goodness (run --smoothing-ascent; off by default).
+  bool smoothing_ascent = false;
   bool control_mesh = true;               ///< require material validity (off: thesis 5.2.4)
   VerifyMode verify = VerifyMode::local;  ///< the checking added to the acceptance rule
   int max_ring = 7;                       ///< edge removal: largest ring tried
@@ -485,6 +488,11 @@ class Remesher {
   };
   /// Plans smooth_vertex() for v with the star given as simplices (see SmoothingPlan).
   SmoothingPlan plan_smoothing(VId v, const std::vector<Simplex<D>>& star) const;
+  /// The steepest ascent of RemeshConfig::smoothing_ascent, from world position p of v:
+  /// each position tried goes to consider(position), which updates plan if it is better.
+  template <class Consider>
+  void climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p, Consider&& consider,
+                   SmoothingPlan& plan) const;
   /// Plans smooth_boundary_vertex() for v, its star as it is.
   SmoothingPlan plan_boundary_smoothing(VId v) const;
   /// The elements of v's star, as simplices.

@@ -142,6 +142,7 @@ class Driver {
     RemeshConfig c;
     c.threshold = *o_.threshold;
     c.iterations = o_.iterations;
+    c.smoothing_ascent = o_.smoothing_ascent;
     c.control_mesh = !o_.no_control_mesh;
     c.remember_rejections = !o_.retry_rejected;
     c.check_rejection_memory = o_.check_rejection_memory;
@@ -698,6 +699,7 @@ void Driver<D>::write_summary(const RunOutcome& out, double wall, const char* st
   j["metric"] = measure_.name();
   j["threshold"] = *o_.threshold;
   j["iterations"] = o_.iterations;
+  j["smoothing_ascent"] = o_.smoothing_ascent;
   j["verify"] = o_.verify;
   j["control_mesh"] = !o_.no_control_mesh;
   j["seed"] = o_.seed;

@@ -25,6 +25,7 @@
 // star is taken in a canonical order (its simplices sorted), so that the plan depends on
 // the star's elements and positions only, not on element ids.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "predicates/chebyshev.hpp"
@@ -100,6 +101,65 @@ bool Remesher<3>::smoothing_target(VId v, const std::vector<Simplex<3>>& star,
   return true;
 }
 
+// Steepest ascent of the star's worst goodness (--smoothing-ascent; Freitag and
+// Ollivier-Gooch 1997, as Stellar smooths): from the best position so far, the gradient
+// of the worst element's goodness with respect to v's world position, by central
+// differences, and steps of 1/5, 1/10, 1/20 and 1/40 of the star's mean edge length
+// along it; up to four times, while a step improves the plan. The gradient and the
+// positions are constructions in floating point: each position is judged by `consider`
+// exactly as the Chebyshev centre's line search judges its own.
+template <int D>
+template <class Consider>
+void Remesher<D>::climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p,
+                              Consider&& consider, SmoothingPlan& plan) const {
+  double scale = 0;  // the mean length of the star's edges at v, where v is now
+  int edges = 0;
+  const Point<D>& x = m_.world(v);
+  for (const auto& el : star)
+    for (VId w : el)
+      if (w != v) {
+        double d2 = 0;
+        for (int k = 0; k < D; ++k) d2 += (m_.world(w)[k] - x[k]) * (m_.world(w)[k] - x[k]);
+        scale += std::sqrt(d2), ++edges;
+      }
+  if (edges == 0) return;
+  scale /= edges;
+  auto goodness_at = [&](const Simplex<D>& el, const Point<D>& q) {
+    const auto w = corners_with(m_, el, Space::world, v, q.data());
+    const auto mat = corners_with(m_, el, Space::material, v, nullptr);
+    return measure_.goodness_of(measure_.value_of(w.data(), mat.data()));
+  };
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    const Simplex<D>* worst = nullptr;
+    double g_worst = std::numeric_limits<double>::infinity();
+    for (const auto& el : star) {
+      const double g = goodness_at(el, p);
+      if (g < g_worst) g_worst = g, worst = &el;
+    }
+    if (!worst || !std::isfinite(g_worst)) return;
+    Point<D> grad;
+    double norm = 0;
+    const double h = 1e-6 * scale;
+    for (int k = 0; k < D; ++k) {
+      Point<D> up = p, down = p;
+      up[k] += h;
+      down[k] -= h;
+      grad[k] = (goodness_at(*worst, up) - goodness_at(*worst, down)) / (2 * h);
+      norm += grad[k] * grad[k];
+    }
+    norm = std::sqrt(norm);
+    if (!(norm > 0) || !std::isfinite(norm)) return;
+    const double before = plan.worst;
+    for (double s : {0.2, 0.1, 0.05, 0.025}) {
+      Point<D> q;
+      for (int k = 0; k < D; ++k) q[k] = p[k] + s * scale * grad[k] / norm;
+      consider(q);
+    }
+    if (!(plan.worst > before)) return;
+    p = plan.world;
+  }
+}
+
 template <int D>
 typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
     VId v, const std::vector<Simplex<D>>& star_given) const {
@@ -117,9 +177,9 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
   plan.reason = Reason::outside_star;  // the most informative failure seen
   const Point<D> x = m_.world(v);
   bool found = false;
-  for (double s : {1.0, 0.5, 0.25, 0.125}) {
-    Point<D> world;
-    for (int k = 0; k < D; ++k) world[k] = x[k] + s * (target[k] - x[k]);
+  // Judges v at world position p: the plan takes it if every element of the star is
+  // positive in both spaces there and its worst goodness is the best so far.
+  auto consider = [&](const Point<D>& world) {
     // The material position: through the star's world element (v where it is now) that
     // contains the candidate.
     Point<D> material{};
@@ -134,7 +194,7 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
       inside = true;
       break;
     }
-    if (!inside) continue;
+    if (!inside) return;
     bool valid = true;
     double worst = std::numeric_limits<double>::infinity();
     for (const auto& el : star) {
@@ -162,7 +222,13 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
       plan.worst = worst;
       found = true;
     }
+  };
+  for (double s : {1.0, 0.5, 0.25, 0.125}) {
+    Point<D> world;
+    for (int k = 0; k < D; ++k) world[k] = x[k] + s * (target[k] - x[k]);
+    consider(world);
   }
+  if (D == 3 && cfg_.smoothing_ascent) climb_worst(v, star, found ? plan.world : x, consider, plan);
   if (found) plan.reason = Reason::ok;
   return plan;
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <set>
 #include <string>
 
@@ -503,6 +504,41 @@ TEST(Smoothing3D, MovesAnOffCentreVertexToTheChebyshevCentre) {
   // material position is the same point.
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(m.material(0)[k], 0.0, 1e-9);
   EXPECT_TRUE(check_mesh(m).ok());
+}
+
+// --smoothing-ascent: on stars whose link is not symmetric, the Chebyshev centre is not
+// where the worst tet is best. The ascent's move is never worse than the line search's
+// alone (it only replaces a better position), and on some of these stars it is better.
+TEST(Smoothing3D, AscentClimbsTheWorstGoodnessBeyondTheChebyshevCentre) {
+  std::mt19937_64 rng(20261217);
+  auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53 * 2 - 1; };  // [-1, 1)
+  for (const Measure<3>& q : {Measure<3>(), Measure<3>(MeasureConfig{Metric::dirichlet})}) {
+    int tried = 0, better = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      Mesh<3> m = icosahedral_star({0.2 * uniform(), 0.2 * uniform(), 0.2 * uniform()});
+      for (VId v = 1; v <= 12; ++v) {
+        Point<3> p = m.world(v);
+        for (int k = 0; k < 3; ++k) p[k] += 0.4 * uniform();
+        m.set_world(v, p);
+      }
+      m.clear_journal();
+      bool positive = true;
+      for (EId e = 0; e < m.element_slots(); ++e)
+        positive = positive && pred::orient<3>(m.corners(Space::world, e).data()) > 0;
+      if (!positive) continue;
+      ++tried;
+      Mesh<3> plain = m, climbed = m;
+      RemeshConfig c = config_full();
+      Remesher<3>(plain, q, c).smooth_vertex(0);
+      c.smoothing_ascent = true;
+      Remesher<3>(climbed, q, c).smooth_vertex(0);
+      EXPECT_GE(worst(climbed, q), worst(plain, q));
+      EXPECT_TRUE(check_mesh(climbed).ok());
+      better += worst(climbed, q) > worst(plain, q);
+    }
+    EXPECT_GT(tried, 20);
+    EXPECT_GT(better, tried / 4) << better << " of " << tried;
+  }
 }
 
 // ---- face removal: 2-3 flip or multi-face removal --------------------------------

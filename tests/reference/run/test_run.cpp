@@ -100,44 +100,50 @@ INSTANTIATE_TEST_SUITE_P(Thesis2D, RunEndToEnd,
 // The built-in bar (thesis section 5.2), twisted and stretched with its surface driven,
 // under --verify full --undo: operations are kept, no step ends with an inverted tet, the
 // final mesh is valid in both spaces with the input's exact volume, and the input comes
-// back bit-for-bit.
+// back bit-for-bit. The same with --smoothing-ascent.
 TEST(RunEndToEnd3D, BarVerifyFullUndoRestores) {
-  for (const auto& [deform, amount] : {std::pair<std::string, double>{"twist", 180.0},
-                                       std::pair<std::string, double>{"stretch", 1.7}}) {
-    const fs::path dir = scratch("bar_" + deform);
-    RunOptions o;
-    o.deform = deform;  // no --mesh: the built-in bar
-    o.amount = amount;
-    o.steps = 30;
-    o.verify = "full";
-    o.undo = true;
-    o.frames = "none";
-    o.trace = (dir / "trace.jsonl").string();
-    o.out = (dir / "out").string();
-    o.quiet = true;
-    const RunOutcome r = run_driver(o);
-    EXPECT_EQ(r.exit_code, 0) << deform;
-    EXPECT_TRUE(r.restored) << deform;
-    EXPECT_EQ(r.steps_with_inverted, 0) << deform;
-    EXPECT_NE(slurp(dir / "out" / "summary.json").find("\"input\": \"builtin:bar\""),
-              std::string::npos);
-    // --frames none: no frames directory and no ParaView collection of no frames.
-    EXPECT_FALSE(fs::exists(dir / "out" / "frames")) << deform;
-    EXPECT_FALSE(fs::exists(dir / "out" / "run.pvd")) << deform;
-    int operations = 0;
-    std::istringstream trace(slurp(o.trace));
-    for (std::string line; std::getline(trace, line);)
-      operations += line.rfind("{\"op\":\"deform\"", 0) != 0;
-    EXPECT_GT(operations, 0) << deform;
-    const io::RawMesh fin = io::read_mesh((dir / "out" / "final.vtu").string());
-    const io::RawMesh in = generate_box(BoxOptions{});
-    const Mesh<3> fm = to_mesh<3>(fin);
-    EXPECT_TRUE(check_mesh(fm).ok()) << deform << check_mesh(fm).summary();
-    EXPECT_TRUE(total_measure(fm, Space::material) == total_measure(to_mesh<3>(in), Space::world));
-    const io::RawMesh back = io::read_mesh((dir / "out" / "restored.vtu").string());
-    EXPECT_EQ(back.cells, in.cells);
-    EXPECT_EQ(back.world, in.world);
-  }
+  for (const bool ascent : {false, true})
+    for (const auto& [deform, amount] : {std::pair<std::string, double>{"twist", 180.0},
+                                         std::pair<std::string, double>{"stretch", 1.7}}) {
+      const fs::path dir = scratch("bar_" + deform + (ascent ? "_ascent" : ""));
+      RunOptions o;
+      o.deform = deform;  // no --mesh: the built-in bar
+      o.amount = amount;
+      o.smoothing_ascent = ascent;
+      o.steps = 30;
+      o.verify = "full";
+      o.undo = true;
+      o.frames = "none";
+      o.trace = (dir / "trace.jsonl").string();
+      o.out = (dir / "out").string();
+      o.quiet = true;
+      const RunOutcome r = run_driver(o);
+      EXPECT_EQ(r.exit_code, 0) << deform;
+      EXPECT_TRUE(r.restored) << deform;
+      EXPECT_EQ(r.steps_with_inverted, 0) << deform;
+      EXPECT_NE(slurp(dir / "out" / "summary.json").find("\"input\": \"builtin:bar\""),
+                std::string::npos);
+      EXPECT_NE(slurp(dir / "out" / "summary.json")
+                    .find(std::string("\"smoothing_ascent\": ") + (ascent ? "true" : "false")),
+                std::string::npos);
+      // --frames none: no frames directory and no ParaView collection of no frames.
+      EXPECT_FALSE(fs::exists(dir / "out" / "frames")) << deform;
+      EXPECT_FALSE(fs::exists(dir / "out" / "run.pvd")) << deform;
+      int operations = 0;
+      std::istringstream trace(slurp(o.trace));
+      for (std::string line; std::getline(trace, line);)
+        operations += line.rfind("{\"op\":\"deform\"", 0) != 0;
+      EXPECT_GT(operations, 0) << deform;
+      const io::RawMesh fin = io::read_mesh((dir / "out" / "final.vtu").string());
+      const io::RawMesh in = generate_box(BoxOptions{});
+      const Mesh<3> fm = to_mesh<3>(fin);
+      EXPECT_TRUE(check_mesh(fm).ok()) << deform << check_mesh(fm).summary();
+      EXPECT_TRUE(total_measure(fm, Space::material) ==
+                  total_measure(to_mesh<3>(in), Space::world));
+      const io::RawMesh back = io::read_mesh((dir / "out" / "restored.vtu").string());
+      EXPECT_EQ(back.cells, in.cells);
+      EXPECT_EQ(back.world, in.world);
+    }
 }
 
 // The rejection memory only saves work. With it, without it (--retry-rejected), and
