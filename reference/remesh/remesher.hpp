@@ -488,11 +488,6 @@ class Remesher {
   };
   /// Plans smooth_vertex() for v with the star given as simplices (see SmoothingPlan).
   SmoothingPlan plan_smoothing(VId v, const std::vector<Simplex<D>>& star) const;
-  /// The steepest ascent of RemeshConfig::smoothing_ascent, from world position p of v:
-  /// each position tried goes to consider(position), which updates plan if it is better.
-  template <class Consider>
-  void climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p, Consider&& consider,
-                   SmoothingPlan& plan) const;
   /// Plans smooth_boundary_vertex() for v, its star as it is.
   SmoothingPlan plan_boundary_smoothing(VId v) const;
   /// The elements of v's star, as simplices.
@@ -525,6 +520,11 @@ class Remesher {
   // Where smooth_vertex() moves v: the average of its neighbours (2D) or the Chebyshev
   // centre of its star (3D), for the star given as simplices. False if there is none.
   bool smoothing_target(VId v, const std::vector<Simplex<D>>& star, Point<D>& target) const;
+  // The steepest ascent of RemeshConfig::smoothing_ascent, from world position p of v:
+  // each position tried goes to consider(position), which updates plan if it is better.
+  template <class Consider>
+  void climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p, Consider&& consider,
+                   SmoothingPlan& plan) const;
 
   Mesh<D>& m_;
   Measure<D> measure_;

@@ -112,7 +112,9 @@ template <int D>
 template <class Consider>
 void Remesher<D>::climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p,
                               Consider&& consider, SmoothingPlan& plan) const {
-  double scale = 0;  // the mean length of the star's edges at v, where v is now
+  // The scale of the steps: the mean distance from v, where it is now, to the other
+  // corners of its star's elements (a link vertex counted once per element holding it).
+  double scale = 0;
   int edges = 0;
   const Point<D>& x = m_.world(v);
   for (const auto& el : star)
