@@ -525,6 +525,10 @@ class Remesher {
   template <class Consider>
   void climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p, Consider&& consider,
                    SmoothingPlan& plan) const;
+  // The ascent's direction dir bent along the elements of the star whose measure a step of
+  // length `shortest` would at least halve (op_smooth.cpp). False if that is no use.
+  bool bend_along_blocking(VId v, const std::vector<Simplex<D>>& star, const Point<D>& p,
+                           double shortest, Point<D>& dir) const;
 
   Mesh<D>& m_;
   Measure<D> measure_;

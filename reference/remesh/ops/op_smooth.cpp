@@ -25,6 +25,7 @@
 // star is taken in a canonical order (its simplices sorted), so that the plan depends on
 // the star's elements and positions only, not on element ids.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -44,6 +45,64 @@ std::array<const double*, D + 1> corners_with(const Mesh<D>& m, const Simplex<D>
   std::array<const double*, D + 1> p;
   for (int i = 0; i <= D; ++i) p[i] = (s[i] == v && at) ? at : m.position(sp, s[i]).data();
   return p;
+}
+
+// The material position of v at world position `world`: by barycentric interpolation
+// through the element of v's star (v where it is now) that contains it in world space.
+// False if none does.
+template <int D>
+bool material_through_star(const Mesh<D>& m, VId v, const std::vector<Simplex<D>>& star,
+                           const Point<D>& world, Point<D>& material) {
+  for (const auto& el : star) {
+    double lambda[D + 1];
+    if (!barycentric_in<D>(corners_with(m, el, Space::world, v, nullptr).data(), world.data(),
+                           lambda))
+      continue;
+    material = {};
+    for (int i = 0; i <= D; ++i)
+      for (int k = 0; k < D; ++k) material[k] += lambda[i] * m.material(el[i])[k];
+    return true;
+  }
+  return false;
+}
+
+template <int D>
+double dot(const Point<D>& a, const Point<D>& b) {
+  double s = 0;
+  for (int k = 0; k < D; ++k) s += a[k] * b[k];
+  return s;
+}
+
+// a minus its component along the unit vector u.
+template <int D>
+void take_out(Point<D>& a, const Point<D>& u) {
+  const double c = dot<D>(a, u);
+  for (int k = 0; k < D; ++k) a[k] -= c * u[k];
+}
+
+// a scaled to length 1; false (a unchanged) if its length is not above `at_least`.
+template <int D>
+bool normalise(Point<D>& a, double at_least) {
+  const double len = std::sqrt(dot<D>(a, a));
+  if (!(len > at_least)) return false;
+  for (int k = 0; k < D; ++k) a[k] /= len;
+  return true;
+}
+
+// The first D entries of a.
+template <int D>
+Point<D> first_of(const std::array<double, D + 1>& a) {
+  Point<D> p;
+  for (int k = 0; k < D; ++k) p[k] = a[k];
+  return p;
+}
+
+template <int D>
+double signed_measure(const std::array<const double*, D + 1>& c) {
+  if constexpr (D == 2)
+    return pred::orient2d_double(c[0], c[1], c[2]);
+  else
+    return pred::orient3d_double(c[0], c[1], c[2], c[3]);
 }
 
 }  // namespace
@@ -102,12 +161,21 @@ bool Remesher<3>::smoothing_target(VId v, const std::vector<Simplex<3>>& star,
 }
 
 // Steepest ascent of the star's worst goodness (--smoothing-ascent; Freitag and
-// Ollivier-Gooch 1997, as Stellar smooths): from the best position so far, the gradient
-// of the worst element's goodness with respect to v's world position, by central
-// differences, and steps of 1/5, 1/10, 1/20 and 1/40 of the star's mean edge length
-// along it; up to four times, while a step improves the plan. The gradient and the
-// positions are constructions in floating point: each position is judged by `consider`
-// exactly as the Chebyshev centre's line search judges its own.
+// Ollivier-Gooch 1997, as Stellar smooths): from the best
+// position so far, the gradient of the worst element's goodness with respect to v's world
+// position, by central differences, and steps of 1/5, 1/10, ..., 1/160 of the star's mean
+// edge length along it. When none of them improves the plan, the direction is bent along
+// the elements that block it (bend_along_blocking) and the steps are tried again. Up to
+// four times, while a step improves the plan. The gradient, the bend and the positions
+// are constructions in floating point: each position is judged by `consider` exactly as
+// the Chebyshev centre's line search judges its own.
+namespace {
+// The steps of the ascent, as fractions of the star's mean edge length.
+constexpr std::array<double, 6> kAscentSteps = {0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625};
+// An element blocks the ascent if a step of this fraction would at least halve its measure.
+constexpr double kBlockingStep = 0.025;
+}  // namespace
+
 template <int D>
 template <class Consider>
 void Remesher<D>::climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p,
@@ -151,15 +219,89 @@ void Remesher<D>::climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<
     }
     norm = std::sqrt(norm);
     if (!(norm > 0) || !std::isfinite(norm)) return;
+    Point<D> dir;
+    for (int k = 0; k < D; ++k) dir[k] = grad[k] / norm;
     const double before = plan.worst;
-    for (double s : {0.2, 0.1, 0.05, 0.025}) {
-      Point<D> q;
-      for (int k = 0; k < D; ++k) q[k] = p[k] + s * scale * grad[k] / norm;
-      consider(q);
-    }
-    if (!(plan.worst > before)) return;
+    auto step_along = [&](const Point<D>& d) {
+      for (double s : kAscentSteps) {
+        Point<D> q;
+        for (int k = 0; k < D; ++k) q[k] = p[k] + s * scale * d[k];
+        consider(q);
+      }
+      return plan.worst > before;
+    };
+    if (!step_along(dir) &&
+        !(bend_along_blocking(v, star, p, kBlockingStep * scale, dir) && step_along(dir)))
+      return;
     p = plan.world;
   }
+}
+
+// The direction of the ascent bent along the elements that block it. When no step
+// along the gradient improves the plan, the gradient most often points across the
+// zero-measure plane of an element of the star that a short step already inverts, most
+// often in material space (where v's star can be far from convex while its world star is
+// not). Near p, each element's signed measure is an affine function of v's world
+// position (in material space through the piecewise-affine map of the star); its
+// gradient comes by central differences. The element that a step of length `shortest`
+// along dir would shrink the most, if at least by half, is blocking: dir becomes the
+// ascent projected onto the space orthogonal to the gradients of the blocking elements
+// found so far, up to D - 1 of them (which leave a line). A projection never descends.
+// False if nothing blocks, if p is too close to the star's boundary to take the
+// differences, or if the ascent lies (nearly) across the blocking planes.
+template <int D>
+bool Remesher<D>::bend_along_blocking(VId v, const std::vector<Simplex<D>>& star, const Point<D>& p,
+                                      double shortest, Point<D>& dir) const {
+  // Per element and space: its measure at p and the measure's gradient.
+  thread_local std::vector<std::array<double, D + 1>> affine;
+  affine.assign(2 * star.size(), {});
+  const Point<D> ascent = dir;
+  const double h = 1e-3 * shortest;
+  for (int k = 0; k <= D; ++k) {  // k < D: the difference along axis k; k == D: at p
+    for (int sign : {1, -1}) {
+      if (k == D && sign < 0) break;
+      Point<D> q = p, qm;
+      if (k < D) q[k] += sign * h;
+      if (!material_through_star<D>(m_, v, star, q, qm)) return false;
+      for (std::size_t i = 0; i < star.size(); ++i) {
+        const double mw = signed_measure<D>(corners_with(m_, star[i], Space::world, v, q.data()));
+        const double mm =
+            signed_measure<D>(corners_with(m_, star[i], Space::material, v, qm.data()));
+        if (k == D) {
+          affine[2 * i][D] = mw, affine[2 * i + 1][D] = mm;
+        } else {
+          affine[2 * i][k] += sign * mw / (2 * h);
+          affine[2 * i + 1][k] += sign * mm / (2 * h);
+        }
+      }
+    }
+  }
+  // The directions removed so far, orthonormal: dir is the ascent's projection onto the
+  // space orthogonal to them.
+  std::array<Point<D>, D - 1> removed;
+  int n_removed = 0;
+  while (n_removed < D - 1) {
+    const std::array<double, D + 1>* blocking = nullptr;
+    double most = -0.5;  // the relative change in measure a blocking element must reach
+    for (std::size_t i = 0; i < affine.size(); ++i) {
+      if (i % 2 == 1 && !cfg_.control_mesh) continue;
+      const auto& a = affine[i];
+      const Point<D> gradient = first_of<D>(a);
+      if (!(a[D] > 0)) continue;
+      const double change = shortest * dot<D>(gradient, dir) / a[D];
+      if (change <= most) most = change, blocking = &a;
+    }
+    if (!blocking) break;
+    // Gram-Schmidt: the blocking gradient's part orthogonal to those removed before.
+    Point<D> e = first_of<D>(*blocking);
+    for (int j = 0; j < n_removed; ++j) take_out<D>(e, removed[j]);
+    if (!normalise<D>(e, 0)) return false;
+    removed[n_removed++] = e;
+    dir = ascent;
+    for (int j = 0; j < n_removed; ++j) take_out<D>(dir, removed[j]);
+    if (!normalise<D>(dir, 1e-6)) return false;  // the ascent is (nearly) all across them
+  }
+  return n_removed > 0;
 }
 
 template <int D>
@@ -182,21 +324,8 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
   // Judges v at world position p: the plan takes it if every element of the star is
   // positive in both spaces there and its worst goodness is the best so far.
   auto consider = [&](const Point<D>& world) {
-    // The material position: through the star's world element (v where it is now) that
-    // contains the candidate.
-    Point<D> material{};
-    bool inside = false;
-    for (const auto& el : star) {
-      double lambda[D + 1];
-      if (!barycentric_in<D>(corners_with(m_, el, Space::world, v, nullptr).data(), world.data(),
-                             lambda))
-        continue;
-      for (int i = 0; i <= D; ++i)
-        for (int k = 0; k < D; ++k) material[k] += lambda[i] * m_.material(el[i])[k];
-      inside = true;
-      break;
-    }
-    if (!inside) return;
+    Point<D> material;
+    if (!material_through_star<D>(m_, v, star, world, material)) return;
     bool valid = true;
     double worst = std::numeric_limits<double>::infinity();
     for (const auto& el : star) {

@@ -494,7 +494,9 @@ TEST(Smoothing3D, MovesAnOffCentreVertexToTheChebyshevCentre) {
   auto m = icosahedral_star({0.0, 0.3, 0.75});
   const Measure<3> q;
   const double before = worst(m, q);
-  Remesher<3> r(m, q, config_full());
+  RemeshConfig c = config_full();
+  c.smoothing_ascent = false;  // the thesis's smoothing: the Chebyshev centre only
+  Remesher<3> r(m, q, c);
   EXPECT_EQ(r.smooth_vertex(1), Reason::boundary_vertex);
   ASSERT_EQ(r.smooth_vertex(0), Reason::ok);
   EXPECT_GT(worst(m, q), before);
@@ -529,6 +531,7 @@ TEST(Smoothing3D, AscentClimbsTheWorstGoodnessBeyondTheChebyshevCentre) {
       ++tried;
       Mesh<3> plain = m, climbed = m;
       RemeshConfig c = config_full();
+      c.smoothing_ascent = false;
       Remesher<3>(plain, q, c).smooth_vertex(0);
       c.smoothing_ascent = true;
       Remesher<3>(climbed, q, c).smooth_vertex(0);
@@ -539,6 +542,57 @@ TEST(Smoothing3D, AscentClimbsTheWorstGoodnessBeyondTheChebyshevCentre) {
     EXPECT_GT(tried, 20);
     EXPECT_GT(better, tried / 4) << better << " of " << tried;
   }
+}
+
+// A star from a run (the 144,000-tet bar twisted with --smoothing-ascent, step 61 of 100):
+// vertex 0 is interior, near an edge of the bar, and its two worst tets (energies 159 and
+// 151) have faces on the bar's sides. Their goodness gradients agree, and point across
+// the zero-volume planes of two material tets of volume 1e-6: even the ascent's shortest
+// step inverts one of them in material space, as does every point of the line search
+// towards the Chebyshev centre. Without the bend, only the smallest steps are taken and
+// the ascent stops at an energy of 88; bent along those planes, it climbs to 29.
+TEST(Smoothing3D, AscentBendsAlongTheMaterialTetsThatBlockIt) {
+  const std::vector<Point<3>> world = {
+      {-0.03474216318309177, 0.8817956215524335, 0.37972288146459526},
+      {0.04334294789766452, 0.8771142651684755, 0.3756453126152844},
+      {-0.08732874643410421, 0.8279404574189402, 0.35},
+      {-0.0496591473324801, 0.8877819255119184, 0.35},
+      {-0.0009036137351789847, 0.8988678600075952, 0.35},
+      {-0.09750167687510312, 0.8090173880729687, 0.4},
+      {-0.061762273282498115, 0.8700312801865268, 0.4},
+      {-0.013385625429416625, 0.8826685244470032, 0.4}};
+  const std::vector<Point<3>> material = {
+      {0.0405260219843104, 0.9708921783349751, 0.37972288146459526},
+      {0.0853524493326338, 0.9158877318288562, 0.37564531261528444},
+      {0.0, 0.95, 0.35},
+      {0.05, 1.0, 0.35},
+      {0.1, 1.0, 0.35},
+      {0.0, 0.95, 0.4},
+      {0.05, 1.0, 0.4},
+      {0.1, 1.0, 0.4}};
+  Mesh<3> m = Mesh<3>::from_soup(world, material,
+                                 {{5, 4, 2, 0},
+                                  {1, 7, 4, 0},
+                                  {1, 4, 5, 0},
+                                  {5, 6, 1, 0},
+                                  {2, 4, 3, 0},
+                                  {2, 6, 5, 0},
+                                  {7, 1, 6, 0},
+                                  {3, 7, 6, 0},
+                                  {4, 0, 7, 3},
+                                  {6, 2, 3, 0}});
+  ASSERT_TRUE(check_mesh(m).ok()) << check_mesh(m).summary();
+  ASSERT_FALSE(m.is_boundary_vertex(0));
+  const Measure<3> q(MeasureConfig{Metric::dirichlet});
+  EXPECT_GT(q.value(m, 7), 150);  // the worst tet, as the run left it
+  RemeshConfig c = config_full();
+  c.smoothing_ascent = true;
+  Remesher<3> r(m, q, c);
+  ASSERT_EQ(r.smooth_vertex(0), Reason::ok);
+  double worst_energy = 0;
+  for (EId e = 0; e < m.element_slots(); ++e) worst_energy = std::max(worst_energy, q.value(m, e));
+  EXPECT_LT(worst_energy, 45) << worst_energy;  // below d_max
+  EXPECT_TRUE(check_mesh(m).ok());
 }
 
 // ---- face removal: 2-3 flip or multi-face removal --------------------------------
