@@ -159,7 +159,7 @@ def run(**options):
     The names are the command's, with ``_`` for ``-``: ``mesh`` (a file, or
     ``"builtin:bar"`` / ``"builtin:rect"``), ``deform``, ``amount``, ``steps``, ``move``,
     ``metric``, ``dirichlet_reference``, ``tet_harmonic``, ``threshold``, ``iterations``,
-    ``smoothing_ascent``, ``verify``, ``no_control_mesh``, ``undo``, ``trace``, ``seed``, ``frames`` (``"all"``,
+    ``smoothing_ascent`` (default True; False: the thesis's smoothing), ``verify``, ``no_control_mesh``, ``undo``, ``trace``, ``seed``, ``frames`` (``"all"``,
     ``"none"`` or an int K), ``format`` (``"vtu"``, ``"msh"``, ``"mesh"``), ``out``
     (default ``"out/run"``), ``retry_rejected``, ``quiet`` (default True).
 

@@ -29,10 +29,13 @@ def test_frames_carry_vertex_ids_displacement_and_named_cell_fields(tmp_path):
     assert np.array_equal(g, -e) and (e >= 0).all()
 
 
-def test_smoothing_ascent_is_an_option_of_the_3d_run(tmp_path):
-    r = revmesh.run(mesh="builtin:bar", steps=20, out=tmp_path, frames="none",
-                    smoothing_ascent=True)
-    assert r["exit_code"] == 0 and r["summary"]["smoothing_ascent"] is True
+def test_smoothing_ascent_is_on_by_default_and_can_be_turned_off(tmp_path):
+    on = revmesh.run(mesh="builtin:bar", steps=20, out=tmp_path / "on", frames="none")
+    assert on["exit_code"] == 0 and on["summary"]["smoothing_ascent"] is True
+    off = revmesh.run(mesh="builtin:bar", steps=20, out=tmp_path / "off", frames="none",
+                      smoothing_ascent=False)
+    assert off["exit_code"] == 0 and off["summary"]["smoothing_ascent"] is False
+    assert off["summary"]["totals"] != on["summary"]["totals"]
 
 
 @pytest.mark.parametrize("fmt", ["msh", "mesh"])

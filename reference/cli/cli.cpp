@@ -87,9 +87,10 @@ int main(int argc, char** argv) {
   r->add_option("--threshold", run.threshold, "q_min (default 0.5) or d_max (default 45)");
   r->add_option("--iterations", run.iterations, "N of Algorithm 9 (default 3)")
       ->check(CLI::Range(1, 1000));
-  r->add_flag("--smoothing-ascent", run.smoothing_ascent,
-              "3D: smoothing also climbs the worst goodness of the star (steepest ascent "
-              "after the Chebyshev centre; off by default: docs/decisions.md)");
+  r->add_flag("--smoothing-ascent,!--no-smoothing-ascent", run.smoothing_ascent,
+              "3D: smoothing also climbs the worst goodness of the star, steepest ascent "
+              "after the line search towards the Chebyshev centre (the default); "
+              "--no-smoothing-ascent: the thesis's smoothing, the Chebyshev centre only");
   r->add_option("--verify", run.verify, "off | local (default) | full")
       ->check(CLI::IsMember({"off", "local", "full"}));
   r->add_flag("--no-control-mesh", run.no_control_mesh,

@@ -103,8 +103,9 @@ struct RemeshConfig {
   double threshold = 0.5;  ///< q_min for quality, d_max for energy
   int iterations = 3;      ///< N of Algorithm 9
   /// 3D smoothing: after the line search towards the Chebyshev centre, a few steps of
-  /// steepest ascent of the star's worst goodness (run --smoothing-ascent; off by default).
-  bool smoothing_ascent = false;
+  /// steepest ascent of the star's worst goodness (on by default; off: the thesis's
+  /// smoothing, run --no-smoothing-ascent).
+  bool smoothing_ascent = true;
   bool control_mesh = true;               ///< require material validity (off: thesis 5.2.4)
   VerifyMode verify = VerifyMode::local;  ///< the checking added to the acceptance rule
   int max_ring = 7;                       ///< edge removal: largest ring tried

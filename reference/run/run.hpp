@@ -30,12 +30,12 @@ struct RunOptions {
   std::string tet_harmonic = "inverse-square";  ///< inverse-square | plain (TetHarmonic)
   /// --threshold: q_min or d_max (absent: 0.5 for quality, 45 for energy).
   std::optional<double> threshold;
-  int iterations = 3;             ///< RemeshConfig::iterations
-  bool smoothing_ascent = false;  ///< RemeshConfig::smoothing_ascent
-  std::string verify = "local";   ///< off | local | full (VerifyMode)
-  bool no_control_mesh = false;   ///< RemeshConfig::control_mesh off
-  bool undo = false;              ///< undo everything at the end; check the input is back
-  std::optional<int> undo_to;     ///< undo back to the end of step K (0: the input) at the end
+  int iterations = 3;            ///< RemeshConfig::iterations
+  bool smoothing_ascent = true;  ///< RemeshConfig::smoothing_ascent
+  std::string verify = "local";  ///< off | local | full (VerifyMode)
+  bool no_control_mesh = false;  ///< RemeshConfig::control_mesh off
+  bool undo = false;             ///< undo everything at the end; check the input is back
+  std::optional<int> undo_to;    ///< undo back to the end of step K (0: the input) at the end
   /// Step recovery: a step that ends with inverted world elements is undone and done again
   /// as two halves, recursively, in at most this many pieces (1: no recovery).
   int max_substeps = 8;

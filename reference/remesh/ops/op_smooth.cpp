@@ -4,7 +4,9 @@
 //   2D: the average of v's neighbours (Laplacian smoothing);
 //   3D: the Chebyshev centre of v's star (thesis section 4.4.3): the centre of the
 //       largest ball inside the polyhedron bounded by the faces opposite v, i.e. the
-//       point deepest inside the region where v may go and keep every tet positive.
+//       point deepest inside the region where v may go and keep every tet positive;
+//       then, unless RemeshConfig::smoothing_ascent is off, a few steps up the gradient
+//       of the star's worst goodness from the best of those points (climb_worst).
 //
 //      x---x---x             x---x---x
 //      |  /|\  |             |\  |  /|
@@ -160,8 +162,8 @@ bool Remesher<3>::smoothing_target(VId v, const std::vector<Simplex<3>>& star,
   return true;
 }
 
-// Steepest ascent of the star's worst goodness (--smoothing-ascent; Freitag and
-// Ollivier-Gooch 1997, as Stellar smooths): from the best
+// Steepest ascent of the star's worst goodness (on by default; --no-smoothing-ascent
+// turns it off; Freitag and Ollivier-Gooch 1997, as Stellar smooths): from the best
 // position so far, the gradient of the worst element's goodness with respect to v's world
 // position, by central differences, and steps of 1/5, 1/10, ..., 1/160 of the star's mean
 // edge length along it. When none of them improves the plan, the direction is bent along

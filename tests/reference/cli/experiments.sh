@@ -39,7 +39,7 @@ done
 [ -s angles/angles.png ] || fail "3d-twist-angles: no figure"
 
 # The thesis's energy as written: named in the summary, below 0 for the rest shape.
-"$revmesh" run --dirichlet-form thesis --steps 2 --frames none --out thesis --quiet || fail "thesis form run exited $?"
+"$revmesh" run --dirichlet-form thesis --steps 10 --frames none --out thesis --quiet || fail "thesis form run exited $?"
 /usr/bin/python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); sys.exit(0 if s["metric"] == "dirichlet-thesis" and s["initial"]["worst"] < 0 else 1)' \
   thesis/summary.json || fail "--dirichlet-form thesis: summary metric / initial energy wrong"
 "$revmesh" run --dirichlet-form wrong --steps 2 --out bad 2>/dev/null && fail "--dirichlet-form wrong accepted"

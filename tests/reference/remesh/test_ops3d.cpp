@@ -508,7 +508,7 @@ TEST(Smoothing3D, MovesAnOffCentreVertexToTheChebyshevCentre) {
   EXPECT_TRUE(check_mesh(m).ok());
 }
 
-// --smoothing-ascent: on stars whose link is not symmetric, the Chebyshev centre is not
+// The smoothing ascent: on stars whose link is not symmetric, the Chebyshev centre is not
 // where the worst tet is best. The ascent's move is never worse than the line search's
 // alone (it only replaces a better position), and on some of these stars it is better.
 TEST(Smoothing3D, AscentClimbsTheWorstGoodnessBeyondTheChebyshevCentre) {
@@ -544,7 +544,7 @@ TEST(Smoothing3D, AscentClimbsTheWorstGoodnessBeyondTheChebyshevCentre) {
   }
 }
 
-// A star from a run (the 144,000-tet bar twisted with --smoothing-ascent, step 61 of 100):
+// A star from a run (the 144,000-tet bar twisted with the ascent, step 61 of 100):
 // vertex 0 is interior, near an edge of the bar, and its two worst tets (energies 159 and
 // 151) have faces on the bar's sides. Their goodness gradients agree, and point across
 // the zero-volume planes of two material tets of volume 1e-6: even the ascent's shortest

@@ -100,7 +100,7 @@ INSTANTIATE_TEST_SUITE_P(Thesis2D, RunEndToEnd,
 // The built-in bar (thesis section 5.2), twisted and stretched with its surface driven,
 // under --verify full --undo: operations are kept, no step ends with an inverted tet, the
 // final mesh is valid in both spaces with the input's exact volume, and the input comes
-// back bit-for-bit. The same with --smoothing-ascent.
+// back bit-for-bit. The same with --no-smoothing-ascent (the thesis's smoothing).
 TEST(RunEndToEnd3D, BarVerifyFullUndoRestores) {
   for (const bool ascent : {false, true})
     for (const auto& [deform, amount] : {std::pair<std::string, double>{"twist", 180.0},
@@ -359,6 +359,7 @@ TEST(RunEndToEnd3D, StepRecoveryRedoesAFailingStepInHalves) {
     const fs::path dir = scratch("recovery" + std::to_string(max_substeps));
     RunOptions o;
     o.steps = 90;
+    o.smoothing_ascent = false;  // the thesis's smoothing: this run fails a step without recovery
     o.frames = "none";
     o.max_substeps = max_substeps;
     o.undo = true;
@@ -531,6 +532,7 @@ TEST(RunEndToEnd3D, SubstepAboveRedoesStepsThatEndAboveTheThreshold) {
     RunOptions o;
     o.steps = 360;
     o.threshold = 50.0;
+    o.smoothing_ascent = false;  // the thesis's smoothing: 3 steps end above 50
     o.frames = "none";
     o.substep_above = above == 1;
     o.out = dir.string();
