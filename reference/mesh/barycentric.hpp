@@ -36,4 +36,18 @@ bool barycentric_in(const double* const* c, const double* p, double* lambda) {
   return true;
 }
 
+/// The piecewise-affine map of one simplex between the two spaces: if p lies in the
+/// simplex with corners `from` (barycentric_in), out (D doubles) becomes the point with
+/// the same barycentric coordinates in the simplex with corners `to`, and true is
+/// returned; else false, and out is unchanged.
+template <int D>
+bool map_through(const double* const* from, const double* const* to, const double* p, double* out) {
+  double lambda[D + 1];
+  if (!barycentric_in<D>(from, p, lambda)) return false;
+  for (int k = 0; k < D; ++k) out[k] = 0;
+  for (int i = 0; i <= D; ++i)
+    for (int k = 0; k < D; ++k) out[k] += lambda[i] * to[i][k];
+  return true;
+}
+
 }  // namespace revmesh

@@ -488,14 +488,10 @@ Reason Remesher<D>::judge(const Footprint<D>& fp, bool windings) {
 template <int D>
 bool Remesher<D>::interpolate_material(const std::vector<EId>& candidates, const Point<D>& world,
                                        Point<D>& material) const {
-  for (EId e : candidates) {
-    double lambda[D + 1];
-    if (!barycentric_in<D>(m_.corners(Space::world, e).data(), world.data(), lambda)) continue;
-    material.fill(0.0);
-    for (int i = 0; i <= D; ++i)
-      for (int k = 0; k < D; ++k) material[k] += lambda[i] * m_.material(m_.element(e)[i])[k];
-    return true;
-  }
+  for (EId e : candidates)
+    if (map_through<D>(m_.corners(Space::world, e).data(), m_.corners(Space::material, e).data(),
+                       world.data(), material.data()))
+      return true;
   return false;
 }
 

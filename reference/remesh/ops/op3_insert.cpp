@@ -135,15 +135,12 @@ bool star_shaped(const Mesh<3>& m, const std::vector<EId>& S, const std::vector<
       return false;
   // The material position through the world tet of S holding c (exact containment).
   bool inside = false;
-  for (EId e : S) {
-    double lambda[4];
-    if (!barycentric_in<3>(m.corners(Space::world, e).data(), c.data(), lambda)) continue;
-    material.fill(0.0);
-    for (int i = 0; i < 4; ++i)
-      for (int k = 0; k < 3; ++k) material[k] += lambda[i] * m.material(m.element(e)[i])[k];
-    inside = true;
-    break;
-  }
+  for (EId e : S)
+    if (map_through<3>(m.corners(Space::world, e).data(), m.corners(Space::material, e).data(),
+                       c.data(), material.data())) {
+      inside = true;
+      break;
+    }
   if (!inside) return false;
   if (control_mesh)
     for (const auto& r : rim)

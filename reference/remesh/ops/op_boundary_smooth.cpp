@@ -171,12 +171,10 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_boundary_smoothing(VId v) 
     } else {
       bool inside = false;
       for (const auto& el : star) {
-        std::array<const double*, D + 1> c;
-        for (int i = 0; i <= D; ++i) c[i] = m_.material(el[i]).data();
-        double lambda[D + 1];
-        if (!barycentric_in<D>(c.data(), material.data(), lambda)) continue;
+        std::array<const double*, D + 1> from, to;
         for (int i = 0; i <= D; ++i)
-          for (int k = 0; k < D; ++k) world[k] += lambda[i] * m_.world(el[i])[k];
+          from[i] = m_.material(el[i]).data(), to[i] = m_.world(el[i]).data();
+        if (!map_through<D>(from.data(), to.data(), material.data(), world.data())) continue;
         inside = true;
         break;
       }

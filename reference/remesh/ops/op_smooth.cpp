@@ -55,16 +55,11 @@ std::array<const double*, D + 1> corners_with(const Mesh<D>& m, const Simplex<D>
 template <int D>
 bool material_through_star(const Mesh<D>& m, VId v, const std::vector<Simplex<D>>& star,
                            const Point<D>& world, Point<D>& material) {
-  for (const auto& el : star) {
-    double lambda[D + 1];
-    if (!barycentric_in<D>(corners_with(m, el, Space::world, v, nullptr).data(), world.data(),
-                           lambda))
-      continue;
-    material = {};
-    for (int i = 0; i <= D; ++i)
-      for (int k = 0; k < D; ++k) material[k] += lambda[i] * m.material(el[i])[k];
-    return true;
-  }
+  for (const auto& el : star)
+    if (map_through<D>(corners_with(m, el, Space::world, v, nullptr).data(),
+                       corners_with(m, el, Space::material, v, nullptr).data(), world.data(),
+                       material.data()))
+      return true;
   return false;
 }
 
@@ -209,20 +204,15 @@ void Remesher<D>::climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<
       if (g < g_worst) g_worst = g, worst = &el;
     }
     if (!worst || !std::isfinite(g_worst)) return;
-    Point<D> grad;
-    double norm = 0;
+    Point<D> dir;  // the gradient, then its direction
     const double h = 1e-6 * scale;
     for (int k = 0; k < D; ++k) {
       Point<D> up = p, down = p;
       up[k] += h;
       down[k] -= h;
-      grad[k] = (goodness_at(*worst, up) - goodness_at(*worst, down)) / (2 * h);
-      norm += grad[k] * grad[k];
+      dir[k] = (goodness_at(*worst, up) - goodness_at(*worst, down)) / (2 * h);
     }
-    norm = std::sqrt(norm);
-    if (!(norm > 0) || !std::isfinite(norm)) return;
-    Point<D> dir;
-    for (int k = 0; k < D; ++k) dir[k] = grad[k] / norm;
+    if (!std::isfinite(dot<D>(dir, dir)) || !normalise<D>(dir, 0)) return;
     const double before = plan.worst;
     auto step_along = [&](const Point<D>& d) {
       for (double s : kAscentSteps) {
@@ -258,26 +248,31 @@ bool Remesher<D>::bend_along_blocking(VId v, const std::vector<Simplex<D>>& star
   thread_local std::vector<std::array<double, D + 1>> affine;
   affine.assign(2 * star.size(), {});
   const Point<D> ascent = dir;
+  // Calls use(i, world measure, material measure) for each element i of the star with v
+  // at world position q; false if q is outside the star.
+  auto measures_at = [&](const Point<D>& q, auto&& use) {
+    Point<D> qm;
+    if (!material_through_star<D>(m_, v, star, q, qm)) return false;
+    for (std::size_t i = 0; i < star.size(); ++i)
+      use(i, signed_measure<D>(corners_with(m_, star[i], Space::world, v, q.data())),
+          signed_measure<D>(corners_with(m_, star[i], Space::material, v, qm.data())));
+    return true;
+  };
+  if (!measures_at(p, [&](std::size_t i, double mw, double mm) {
+        affine[2 * i][D] = mw, affine[2 * i + 1][D] = mm;
+      }))
+    return false;
   const double h = 1e-3 * shortest;
-  for (int k = 0; k <= D; ++k) {  // k < D: the difference along axis k; k == D: at p
+  for (int k = 0; k < D; ++k)
     for (int sign : {1, -1}) {
-      if (k == D && sign < 0) break;
-      Point<D> q = p, qm;
-      if (k < D) q[k] += sign * h;
-      if (!material_through_star<D>(m_, v, star, q, qm)) return false;
-      for (std::size_t i = 0; i < star.size(); ++i) {
-        const double mw = signed_measure<D>(corners_with(m_, star[i], Space::world, v, q.data()));
-        const double mm =
-            signed_measure<D>(corners_with(m_, star[i], Space::material, v, qm.data()));
-        if (k == D) {
-          affine[2 * i][D] = mw, affine[2 * i + 1][D] = mm;
-        } else {
-          affine[2 * i][k] += sign * mw / (2 * h);
-          affine[2 * i + 1][k] += sign * mm / (2 * h);
-        }
-      }
+      Point<D> q = p;
+      q[k] += sign * h;
+      if (!measures_at(q, [&](std::size_t i, double mw, double mm) {
+            affine[2 * i][k] += sign * mw / (2 * h);
+            affine[2 * i + 1][k] += sign * mm / (2 * h);
+          }))
+        return false;
     }
-  }
   // The directions removed so far, orthonormal: dir is the ascent's projection onto the
   // space orthogonal to them.
   std::array<Point<D>, D - 1> removed;
@@ -288,9 +283,8 @@ bool Remesher<D>::bend_along_blocking(VId v, const std::vector<Simplex<D>>& star
     for (std::size_t i = 0; i < affine.size(); ++i) {
       if (i % 2 == 1 && !cfg_.control_mesh) continue;
       const auto& a = affine[i];
-      const Point<D> gradient = first_of<D>(a);
       if (!(a[D] > 0)) continue;
-      const double change = shortest * dot<D>(gradient, dir) / a[D];
+      const double change = shortest * dot<D>(first_of<D>(a), dir) / a[D];
       if (change <= most) most = change, blocking = &a;
     }
     if (!blocking) break;
