@@ -204,6 +204,8 @@ int run_options(const py::dict& kw) {
       o.iterations = value.cast<int>();
     else if (k == "smoothing_ascent")
       o.smoothing_ascent = value.cast<bool>();
+    else if (k == "closing_sweep")
+      o.closing_sweep = value.cast<bool>();
     else if (k == "verify")
       o.verify = str();
     else if (k == "no_control_mesh")

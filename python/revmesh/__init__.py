@@ -148,7 +148,7 @@ def trace_start(points, cells, rest=None):
 
 _RUN_OPTIONS = (
     "mesh deform amount steps move metric dirichlet_reference tet_harmonic threshold "
-    "iterations smoothing_ascent verify no_control_mesh undo trace seed frames format out "
+    "iterations smoothing_ascent closing_sweep verify no_control_mesh undo trace seed frames format out "
     "retry_rejected quiet"
 ).split()
 
@@ -159,7 +159,8 @@ def run(**options):
     The names are the command's, with ``_`` for ``-``: ``mesh`` (a file, or
     ``"builtin:bar"`` / ``"builtin:rect"``), ``deform``, ``amount``, ``steps``, ``move``,
     ``metric``, ``dirichlet_reference``, ``tet_harmonic``, ``threshold``, ``iterations``,
-    ``smoothing_ascent`` (default True; False: the thesis's smoothing), ``verify``, ``no_control_mesh``, ``undo``, ``trace``, ``seed``, ``frames`` (``"all"``,
+    ``smoothing_ascent`` (default True; False: the thesis's smoothing),
+    ``closing_sweep`` (default True; False: the thesis's Algorithm 1), ``verify``, ``no_control_mesh``, ``undo``, ``trace``, ``seed``, ``frames`` (``"all"``,
     ``"none"`` or an int K), ``format`` (``"vtu"``, ``"msh"``, ``"mesh"``), ``out``
     (default ``"out/run"``), ``retry_rejected``, ``quiet`` (default True).
 

@@ -56,3 +56,13 @@ def test_bad_options(tmp_path):
         revmesh.run(mesh=tmp_path / "missing.vtu", out=tmp_path)
     with pytest.raises(TypeError, match="colour"):
         revmesh.run(colour="red")
+
+
+def test_closing_sweep_is_on_by_default_and_can_be_turned_off(tmp_path):
+    opts = dict(mesh="builtin:bar", deform="stretch", amount=1.7, steps=300, threshold=40.0,
+                frames="none")
+    on = revmesh.run(out=tmp_path / "on", **opts)
+    assert on["exit_code"] == 0 and on["summary"]["closing_sweep"] is True
+    off = revmesh.run(out=tmp_path / "off", closing_sweep=False, **opts)
+    assert off["exit_code"] == 0 and off["summary"]["closing_sweep"] is False
+    assert off["summary"]["totals"] != on["summary"]["totals"]

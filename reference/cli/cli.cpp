@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
               "3D: smoothing also climbs the worst goodness of the star, steepest ascent "
               "after the line search towards the Chebyshev centre (the default); "
               "--no-smoothing-ascent: the thesis's smoothing, the Chebyshev centre only");
+  r->add_flag("--closing-sweep,!--no-closing-sweep", run.closing_sweep,
+              "3D: after Algorithm 1, improve the elements made bad during the step and "
+              "smooth those still bad after their turn (the default); --no-closing-sweep: "
+              "the thesis's Algorithm 1");
   r->add_option("--verify", run.verify, "off | local (default) | full")
       ->check(CLI::IsMember({"off", "local", "full"}));
   r->add_flag("--no-control-mesh", run.no_control_mesh,

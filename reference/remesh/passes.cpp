@@ -149,7 +149,7 @@ void Remesher<D>::smoothing_pass(std::vector<EId>& A) {
 
 // Algorithm 9. Returns as soon as the worst element of A is no longer bad.
 template <int D>
-void Remesher<D>::improve_element(EId t) {
+std::vector<EId> Remesher<D>::improve_element(EId t) {
   std::vector<EId> A = {t};
   auto done = [&] { return A.empty() || !is_bad_goodness(worst_goodness(A)); };
   // Runs one pass and adds its time to pass_seconds_ (thesis 5.2.1).
@@ -163,16 +163,17 @@ void Remesher<D>::improve_element(EId t) {
     for (int round = 0; round < cfg_.max_topological_rounds; ++round) {
       bool changed = false;
       timed(Pass::topological, [&] { changed = topological_pass(A); });
-      if (done()) return;
+      if (done()) return A;
       if (!changed) break;
     }
     timed(Pass::contraction, [&] { contraction_pass(A); });
-    if (done()) return;
+    if (done()) return A;
     timed(Pass::insertion, [&] { insertion_pass(A); });
-    if (done()) return;
+    if (done()) return A;
     timed(Pass::smoothing, [&] { smoothing_pass(A); });
-    if (done()) return;
+    if (done()) return A;
   }
+  return A;
 }
 
 template <int D>
@@ -209,14 +210,59 @@ std::size_t Remesher<D>::remesh_step(BadList bad) {
   std::vector<Simplex<D>> originals;
   originals.reserve(bad.size());
   for (const auto& [g, e] : bad) originals.push_back(m_.element(e));
+  const bool sweep = D == 3 && cfg_.closing_sweep;
+  std::vector<EId> changed;  // what the kept operations created or changed (for the sweep)
   for (std::size_t k = 0; k < bad.size(); ++k) {
     const EId e = bad[k].second;
     // The slot may have been freed, or reused by another element, since the sort.
     if (!m_.element_alive(e) || m_.element(e) != originals[k]) continue;
     if (!is_bad_goodness(measure_.goodness(m_, e))) continue;
-    improve_element(e);
+    const std::vector<EId> A = improve_element(e);
+    if (sweep) changed.insert(changed.end(), A.begin(), A.end());
+  }
+  if (sweep) {
+    for (const auto& [g, e] : bad) changed.push_back(e);
+    closing_sweep(std::move(originals), std::move(changed));
   }
   return bad.size();
+}
+
+// An element bad at the end of the step is among `changed` or was bad at its start: any
+// other kept its corners and their positions.
+template <int D>
+void Remesher<D>::closing_sweep(std::vector<Simplex<D>> before, std::vector<EId> changed) {
+  // Elements are compared as vertex sets: an operation may re-create one in another order.
+  auto key = [](Simplex<D> s) {
+    std::sort(s.begin(), s.end());
+    return s;
+  };
+  for (auto& s : before) s = key(s);
+  std::sort(before.begin(), before.end());
+  keep_alive_unique(m_, changed);
+  BadList bad;
+  for (EId e : changed) {
+    const double g = measure_.goodness(m_, e);
+    if (is_bad_goodness(g)) bad.emplace_back(g, e);
+  }
+  std::sort(bad.begin(), bad.end());
+  std::vector<Simplex<D>> now;
+  now.reserve(bad.size());
+  for (const auto& [g, e] : bad) now.push_back(m_.element(e));
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const EId e = bad[k].second;
+    if (!m_.element_alive(e) || m_.element(e) != now[k]) continue;
+    if (!is_bad_goodness(measure_.goodness(m_, e))) continue;
+    if (std::binary_search(before.begin(), before.end(), key(now[k]))) {
+      // Had its turn: Algorithm 9 found nothing then, but its neighbourhood has changed.
+      const auto t0 = std::chrono::steady_clock::now();
+      std::vector<EId> A = {e};
+      smoothing_pass(A);
+      pass_seconds_[static_cast<int>(Pass::smoothing)] +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      improve_element(e);  // made bad during the step: its first turn
+    }
+  }
 }
 
 template class Remesher<2>;

@@ -106,6 +106,10 @@ struct RemeshConfig {
   /// steepest ascent of the star's worst goodness (on by default; off: the thesis's
   /// smoothing, run --no-smoothing-ascent).
   bool smoothing_ascent = true;
+  /// 3D: after Algorithm 1, the closing sweep looks once more at the elements bad at the
+  /// end of the step (on by default; off: the thesis's Algorithm 1, run
+  /// --no-closing-sweep). See Remesher::closing_sweep().
+  bool closing_sweep = true;
   bool control_mesh = true;               ///< require material validity (off: thesis 5.2.4)
   VerifyMode verify = VerifyMode::local;  ///< the checking added to the acceptance rule
   int max_ring = 7;                       ///< edge removal: largest ring tried
@@ -303,8 +307,9 @@ class Remesher {
       : m_(m), measure_(measure), cfg_(cfg), observer_(std::move(observer)) {}
 
   /// Algorithm 1: improve every bad element, worst first (improve_element() on each one
-  /// still bad when its turn comes). Returns the number of bad elements found at the
-  /// start. Throws InvariantViolation if verification finds a bug.
+  /// still bad when its turn comes), then in 3D the closing sweep. Returns the number of
+  /// bad elements found at the start. Throws InvariantViolation if verification finds a
+  /// bug.
   std::size_t remesh_step();
   /// The bad elements as (goodness, element) pairs.
   using BadList = std::vector<std::pair<double, EId>>;
@@ -317,7 +322,18 @@ class Remesher {
   /// Algorithm 9: on the working set A = {t}, up to RemeshConfig::iterations times, the
   /// topological pass until it stops changing the mesh, then the contraction, insertion
   /// and smoothing passes; returns as soon as the worst element of A is no longer bad.
-  void improve_element(EId t);
+  /// Returns A as it ends: every element that a kept operation created or changed and
+  /// that is still alive (and t, if it is).
+  std::vector<EId> improve_element(EId t);
+  /// The closing sweep (3D; not in the thesis). Algorithm 1 gives each element bad after
+  /// the deformation one turn. An operation is kept when it betters the worst of what it
+  /// changes, so it can leave a bad element in its region, or make bad an element
+  /// whose turn is over; Algorithm 1 does not look at them again. The sweep takes the
+  /// elements bad now among `changed` (what the step's kept operations changed) and the
+  /// step's bad elements `before` (as they were then), worst first: one made bad during
+  /// the step gets Algorithm 9 like any bad element; one still bad after its own turn
+  /// gets one smoothing pass over its vertices, whose stars have changed since.
+  void closing_sweep(std::vector<Simplex<D>> before, std::vector<EId> changed);
 
   // ---- passes (each returns the surviving elements of A and the new ones) ----------
   /// The topological pass. 2D (Algorithm 2): flip every edge of A. 3D (Algorithm 4): per

@@ -143,6 +143,7 @@ class Driver {
     c.threshold = *o_.threshold;
     c.iterations = o_.iterations;
     c.smoothing_ascent = o_.smoothing_ascent;
+    c.closing_sweep = o_.closing_sweep;
     c.control_mesh = !o_.no_control_mesh;
     c.remember_rejections = !o_.retry_rejected;
     c.check_rejection_memory = o_.check_rejection_memory;
@@ -700,6 +701,7 @@ void Driver<D>::write_summary(const RunOutcome& out, double wall, const char* st
   j["threshold"] = *o_.threshold;
   j["iterations"] = o_.iterations;
   j["smoothing_ascent"] = o_.smoothing_ascent;
+  j["closing_sweep"] = o_.closing_sweep;
   j["verify"] = o_.verify;
   j["control_mesh"] = !o_.no_control_mesh;
   j["seed"] = o_.seed;

@@ -32,6 +32,7 @@ struct RunOptions {
   std::optional<double> threshold;
   int iterations = 3;            ///< RemeshConfig::iterations
   bool smoothing_ascent = true;  ///< RemeshConfig::smoothing_ascent
+  bool closing_sweep = true;     ///< RemeshConfig::closing_sweep
   std::string verify = "local";  ///< off | local | full (VerifyMode)
   bool no_control_mesh = false;  ///< RemeshConfig::control_mesh off
   bool undo = false;             ///< undo everything at the end; check the input is back

@@ -552,6 +552,41 @@ TEST(RunEndToEnd3D, SubstepAboveRedoesStepsThatEndAboveTheThreshold) {
   EXPECT_GT(split_rows[1], 0);
 }
 
+// The closing sweep (the default) looks again at the elements still bad at the end of a
+// step. On the built-in bar stretched 1.7x in 300 steps at d_max 40 it leaves fewer steps
+// above d_max than the thesis's Algorithm 1 (--no-closing-sweep), and the summary says
+// which ran.
+TEST(RunEndToEnd3D, ClosingSweepLeavesFewerStepsAboveTheThreshold) {
+  int above[2] = {0, 0};
+  for (const bool sweep : {false, true}) {
+    const fs::path dir = scratch(std::string("closing_sweep") + (sweep ? "_on" : "_off"));
+    RunOptions o;
+    o.deform = "stretch";
+    o.amount = 1.7;
+    o.steps = 300;
+    o.threshold = 40.0;
+    o.closing_sweep = sweep;
+    o.frames = "none";
+    o.out = dir.string();
+    o.quiet = true;
+    ASSERT_EQ(run_driver(o).exit_code, 0);
+    EXPECT_NE(slurp(dir / "summary.json")
+                  .find(std::string("\"closing_sweep\": ") + (sweep ? "true" : "false")),
+              std::string::npos);
+    std::istringstream stats(slurp(dir / "stats.csv"));
+    std::string line;
+    std::getline(stats, line);
+    while (std::getline(stats, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      if (f[1] == "remeshed" && !(std::stod(f[2]) <= 40.0)) ++above[sweep];
+    }
+  }
+  EXPECT_GT(above[0], 0);  // the case has steps above d_max without the sweep
+  EXPECT_LT(above[1], above[0]);
+}
+
 // A run that stops on an error after it started (here: frame 3 cannot be written, a
 // directory is in its place) exits 2 and says "error" in summary.json, not "running".
 TEST(RunEndToEnd, AnErrorAfterTheStartIsInTheSummary) {
