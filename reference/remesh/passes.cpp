@@ -252,6 +252,10 @@ void Remesher<D>::closing_sweep(std::vector<Simplex<D>> before, std::vector<EId>
     const EId e = bad[k].second;
     if (!m_.element_alive(e) || m_.element(e) != now[k]) continue;
     if (!is_bad_goodness(measure_.goodness(m_, e))) continue;
+    // Repaired: the working set it ends with (itself and what the sweep changed) is good.
+    auto repaired = [&](const std::vector<EId>& A) {
+      return A.empty() || !is_bad_goodness(worst_goodness(A));
+    };
     if (std::binary_search(before.begin(), before.end(), key(now[k]))) {
       // Had its turn: Algorithm 9 found nothing then, but its neighbourhood has changed.
       const auto t0 = std::chrono::steady_clock::now();
@@ -259,8 +263,10 @@ void Remesher<D>::closing_sweep(std::vector<Simplex<D>> before, std::vector<EId>
       smoothing_pass(A);
       pass_seconds_[static_cast<int>(Pass::smoothing)] +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ++stats_.swept_still_bad[repaired(A)];
     } else {
-      improve_element(e);  // made bad during the step: its first turn
+      // Made bad during the step: its first turn.
+      ++stats_.swept_newly_bad[repaired(improve_element(e))];
     }
   }
 }

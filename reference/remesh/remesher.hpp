@@ -142,7 +142,13 @@ struct Counter {
 struct RemeshStats {
   std::array<Counter, static_cast<int>(Op::count)> ops;       ///< by operation
   std::array<Counter, static_cast<int>(Pass::count)> passes;  ///< applied = ops kept in the pass
-  Counter& of(Op op) { return ops[static_cast<int>(op)]; }    ///< ops[op]
+  /// The closing sweep's elements: made bad during their step (given Algorithm 9), and
+  /// still bad after their turn (given a smoothing pass); [1] counts those it repaired
+  /// (their working set ends good), [0] the others.
+  ///@{
+  std::array<std::int64_t, 2> swept_newly_bad{}, swept_still_bad{};
+  ///@}
+  Counter& of(Op op) { return ops[static_cast<int>(op)]; }                 ///< ops[op]
   const Counter& of(Op op) const { return ops[static_cast<int>(op)]; }     ///< ops[op]
   Counter& of(Pass p) { return passes[static_cast<int>(p)]; }              ///< passes[p]
   const Counter& of(Pass p) const { return passes[static_cast<int>(p)]; }  ///< passes[p]

@@ -739,6 +739,11 @@ void Driver<D>::write_summary(const RunOutcome& out, double wall, const char* st
                          {"rejected", passes[name]->rejected},
                          {"seconds", remesher_.pass_seconds()[p]}};
   }
+  if (D == 3 && o_.closing_sweep)
+    j["closing_sweep_elements"] = {{"newly_bad", rs.swept_newly_bad[0] + rs.swept_newly_bad[1]},
+                                   {"newly_bad_repaired", rs.swept_newly_bad[1]},
+                                   {"still_bad", rs.swept_still_bad[0] + rs.swept_still_bad[1]},
+                                   {"still_bad_repaired", rs.swept_still_bad[1]}};
   j["all_steps_injective"] = out.steps_with_inverted == 0 && out.exit_code != kExitBug;
   j["steps_with_inverted"] = out.steps_with_inverted;
   j["restored"] = o_.undo ? nlohmann::ordered_json(out.restored) : nlohmann::ordered_json();

@@ -508,6 +508,32 @@ TEST(Smoothing3D, MovesAnOffCentreVertexToTheChebyshevCentre) {
   EXPECT_TRUE(check_mesh(m).ok());
 }
 
+// The closing sweep: a tet still bad after its turn in Algorithm 1 gets one more smoothing
+// pass over its vertices at the end of the step. With N = 0 iterations Algorithm 9 does
+// nothing, so only the sweep can move the off-centre vertex; without it the step changes
+// nothing.
+TEST(ClosingSweep, SmoothsATetStillBadAfterItsTurn) {
+  for (const bool sweep : {false, true}) {
+    auto m = icosahedral_star({0.0, 0.3, 0.75});
+    const Measure<3> q;
+    const double before = worst(m, q);
+    RemeshConfig c = config_full();
+    c.threshold = before + 1e-3;  // the worst tets are bad
+    c.iterations = 0;
+    c.closing_sweep = sweep;
+    Remesher<3> r(m, q, c);
+    ASSERT_GT(r.remesh_step(), 0u);
+    if (sweep) {
+      EXPECT_GT(worst(m, q), before);
+      EXPECT_GE(r.stats().of(Pass::smoothing).applied, 1);
+    } else {
+      EXPECT_EQ(worst(m, q), before);
+      EXPECT_FALSE(r.stats().of(Pass::smoothing).used());
+    }
+    EXPECT_TRUE(check_mesh(m).ok());
+  }
+}
+
 // The smoothing ascent: on stars whose link is not symmetric, the Chebyshev centre is not
 // where the worst tet is best. The ascent's move is never worse than the line search's
 // alone (it only replaces a better position), and on some of these stars it is better.

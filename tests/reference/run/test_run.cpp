@@ -552,10 +552,17 @@ TEST(RunEndToEnd3D, SubstepAboveRedoesStepsThatEndAboveTheThreshold) {
   EXPECT_GT(split_rows[1], 0);
 }
 
+// The integer after "key": in a summary.json's text (-1 if the key is absent).
+static long long json_count(const std::string& summary, const std::string& key) {
+  const auto at = summary.find("\"" + key + "\": ");
+  return at == std::string::npos ? -1 : std::stoll(summary.substr(at + key.size() + 4));
+}
+
 // The closing sweep (the default) looks again at the elements still bad at the end of a
-// step. On the built-in bar stretched 1.7x in 300 steps at d_max 40 it leaves fewer steps
-// above d_max than the thesis's Algorithm 1 (--no-closing-sweep), and the summary says
-// which ran.
+// step. On the built-in bar stretched 1.7x in 300 steps at d_max 40 it smooths tets still
+// bad after their turn, repairing some, and leaves fewer steps above d_max than the
+// thesis's Algorithm 1 (--no-closing-sweep); the summary says which ran and counts what
+// the sweep took.
 TEST(RunEndToEnd3D, ClosingSweepLeavesFewerStepsAboveTheThreshold) {
   int above[2] = {0, 0};
   for (const bool sweep : {false, true}) {
@@ -570,9 +577,14 @@ TEST(RunEndToEnd3D, ClosingSweepLeavesFewerStepsAboveTheThreshold) {
     o.out = dir.string();
     o.quiet = true;
     ASSERT_EQ(run_driver(o).exit_code, 0);
-    EXPECT_NE(slurp(dir / "summary.json")
-                  .find(std::string("\"closing_sweep\": ") + (sweep ? "true" : "false")),
+    const std::string summary = slurp(dir / "summary.json");
+    EXPECT_NE(summary.find(std::string("\"closing_sweep\": ") + (sweep ? "true" : "false")),
               std::string::npos);
+    if (sweep) {
+      EXPECT_GT(json_count(summary, "still_bad_repaired"), 0);
+    } else {
+      EXPECT_EQ(json_count(summary, "still_bad"), -1);  // not counted: the sweep did not run
+    }
     std::istringstream stats(slurp(dir / "stats.csv"));
     std::string line;
     std::getline(stats, line);
@@ -585,6 +597,25 @@ TEST(RunEndToEnd3D, ClosingSweepLeavesFewerStepsAboveTheThreshold) {
   }
   EXPECT_GT(above[0], 0);  // the case has steps above d_max without the sweep
   EXPECT_LT(above[1], above[0]);
+}
+
+// The closing sweep's other half: the h = 0.125 bar twisted a full turn in 40 steps has
+// tets made bad during a step, which the sweep gives Algorithm 9, and it repairs some of
+// them (summary.json counts them).
+TEST(RunEndToEnd3D, ClosingSweepImprovesTetsMadeBadDuringTheirStep) {
+  const fs::path dir = scratch("closing_sweep_counts");
+  BoxOptions b;
+  b.h = 0.125;
+  io::write_mesh((dir / "bar.vtu").string(), generate_box(b));
+  RunOptions o;
+  o.mesh = (dir / "bar.vtu").string();
+  o.amount = 360;
+  o.steps = 40;
+  o.frames = "none";
+  o.out = (dir / "out").string();
+  o.quiet = true;
+  ASSERT_EQ(run_driver(o).exit_code, 0);
+  EXPECT_GT(json_count(slurp(dir / "out" / "summary.json"), "newly_bad_repaired"), 0);
 }
 
 // A run that stops on an error after it started (here: frame 3 cannot be written, a
