@@ -26,6 +26,28 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
+// The rows of a run's stats.csv after its header, each split at its commas.
+std::vector<std::vector<std::string>> stats_rows(const fs::path& csv) {
+  std::istringstream stats(slurp(csv));
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(stats, line);
+  while (std::getline(stats, line)) {
+    std::stringstream ls(line);
+    rows.emplace_back();
+    for (std::string x; std::getline(ls, x, ',');) rows.back().push_back(x);
+  }
+  return rows;
+}
+
+// The bar of `generate box --h h`, written into dir; returns its path.
+std::string box_file(const fs::path& dir, double h) {
+  BoxOptions b;
+  b.h = h;
+  io::write_mesh((dir / "bar.vtu").string(), generate_box(b));
+  return (dir / "bar.vtu").string();
+}
+
 fs::path scratch(const std::string& name) {
   fs::path d = fs::path(REVMESH_BINARY_DIR) / "test_run" / name;
   fs::remove_all(d);
@@ -185,11 +207,8 @@ TEST(RunEndToEnd, RejectionMemoryChangesNothing) {
 // orientation follows it, and with it the rounding of the new tets' goodness.)
 TEST(RunEndToEnd3D, RejectionMemoryCheckedOnAFinerBar) {
   const fs::path dir = scratch("memory_fine");
-  BoxOptions b;
-  b.h = 0.125;
-  io::write_mesh((dir / "bar.vtu").string(), generate_box(b));
   RunOptions o;
-  o.mesh = (dir / "bar.vtu").string();
+  o.mesh = box_file(dir, 0.125);
   o.frames = "none";
   o.verify = "off";
   o.check_rejection_memory = true;
@@ -538,15 +557,8 @@ TEST(RunEndToEnd3D, SubstepAboveRedoesStepsThatEndAboveTheThreshold) {
     o.out = dir.string();
     o.quiet = true;
     ASSERT_EQ(run_driver(o).exit_code, 0);
-    std::istringstream stats(slurp(dir / "stats.csv"));
-    std::string line;
-    std::getline(stats, line);
-    while (std::getline(stats, line)) {
-      std::vector<std::string> f;
-      std::stringstream ls(line);
-      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    for (const auto& f : stats_rows(dir / "stats.csv"))
       if (f[1] == "remeshed" && std::stoi(f[9]) > 1) ++split_rows[above];
-    }
   }
   EXPECT_EQ(split_rows[0], 0);  // nothing inverted: no recovery without the option
   EXPECT_GT(split_rows[1], 0);
@@ -585,15 +597,8 @@ TEST(RunEndToEnd3D, ClosingSweepLeavesFewerStepsAboveTheThreshold) {
     } else {
       EXPECT_EQ(json_count(summary, "still_bad"), -1);  // not counted: the sweep did not run
     }
-    std::istringstream stats(slurp(dir / "stats.csv"));
-    std::string line;
-    std::getline(stats, line);
-    while (std::getline(stats, line)) {
-      std::vector<std::string> f;
-      std::stringstream ls(line);
-      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    for (const auto& f : stats_rows(dir / "stats.csv"))
       if (f[1] == "remeshed" && !(std::stod(f[2]) <= 40.0)) ++above[sweep];
-    }
   }
   EXPECT_GT(above[0], 0);  // the case has steps above d_max without the sweep
   EXPECT_LT(above[1], above[0]);
@@ -604,11 +609,8 @@ TEST(RunEndToEnd3D, ClosingSweepLeavesFewerStepsAboveTheThreshold) {
 // them (summary.json counts them).
 TEST(RunEndToEnd3D, ClosingSweepImprovesTetsMadeBadDuringTheirStep) {
   const fs::path dir = scratch("closing_sweep_counts");
-  BoxOptions b;
-  b.h = 0.125;
-  io::write_mesh((dir / "bar.vtu").string(), generate_box(b));
   RunOptions o;
-  o.mesh = (dir / "bar.vtu").string();
+  o.mesh = box_file(dir, 0.125);
   o.amount = 360;
   o.steps = 40;
   o.frames = "none";
