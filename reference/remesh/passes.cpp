@@ -3,7 +3,6 @@
 // and gathers the elements each kept operation creates or changes. Ids in A may go
 // stale when elements disappear; every pass skips dead ones.
 #include <algorithm>
-#include <chrono>
 #include <numeric>
 
 #include "reference/remesh/remesher.hpp"
@@ -151,14 +150,7 @@ void Remesher<D>::smoothing_pass(std::vector<EId>& A) {
 template <int D>
 std::vector<EId> Remesher<D>::improve_element(EId t) {
   std::vector<EId> A = {t};
-  auto done = [&] { return A.empty() || !is_bad_goodness(worst_goodness(A)); };
-  // Runs one pass and adds its time to pass_seconds_ (thesis 5.2.1).
-  auto timed = [&](Pass p, auto&& pass) {
-    const auto t0 = std::chrono::steady_clock::now();
-    pass();
-    pass_seconds_[static_cast<int>(p)] +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+  auto done = [&] { return settled(A); };
   for (int it = 0; it < cfg_.iterations; ++it) {
     for (int round = 0; round < cfg_.max_topological_rounds; ++round) {
       bool changed = false;
@@ -252,21 +244,16 @@ void Remesher<D>::closing_sweep(std::vector<Simplex<D>> before, std::vector<EId>
     const EId e = bad[k].second;
     if (!m_.element_alive(e) || m_.element(e) != now[k]) continue;
     if (!is_bad_goodness(measure_.goodness(m_, e))) continue;
-    // Repaired: the working set it ends with (itself and what the sweep changed) is good.
-    auto repaired = [&](const std::vector<EId>& A) {
-      return A.empty() || !is_bad_goodness(worst_goodness(A));
-    };
+    // Counted as repaired when the working set it ends with (itself and what the sweep
+    // changed) is settled.
     if (std::binary_search(before.begin(), before.end(), key(now[k]))) {
       // Had its turn: Algorithm 9 found nothing then, but its neighbourhood has changed.
-      const auto t0 = std::chrono::steady_clock::now();
       std::vector<EId> A = {e};
-      smoothing_pass(A);
-      pass_seconds_[static_cast<int>(Pass::smoothing)] +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      ++stats_.swept_still_bad[repaired(A)];
+      timed(Pass::smoothing, [&] { smoothing_pass(A); });
+      ++stats_.swept_still_bad[settled(A)];
     } else {
       // Made bad during the step: its first turn.
-      ++stats_.swept_newly_bad[repaired(improve_element(e))];
+      ++stats_.swept_newly_bad[settled(improve_element(e))];
     }
   }
 }

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -540,6 +541,18 @@ class Remesher {
   // A kept top-level change: the stars of every vertex it touched changed now.
   void touch(const Footprint<D>& fp);
   void merge_touched(std::vector<EId>& A) const;
+  // Algorithm 9's goal for a working set: empty, or its worst element no longer bad.
+  bool settled(const std::vector<EId>& A) const {
+    return A.empty() || !is_bad_goodness(worst_goodness(A));
+  }
+  // Runs pass() and adds its wall-clock time to pass_seconds_[p] (thesis 5.2.1).
+  template <class F>
+  void timed(Pass p, F&& pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    pass();
+    pass_seconds_[static_cast<int>(p)] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   // Where smooth_vertex() moves v: the average of its neighbours (2D) or the Chebyshev
   // centre of its star (3D), for the star given as simplices. False if there is none.
   bool smoothing_target(VId v, const std::vector<Simplex<D>>& star, Point<D>& target) const;
