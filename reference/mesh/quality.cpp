@@ -180,7 +180,11 @@ std::string Measure<D>::name() const {
 
 template <int D>
 double Measure<D>::evaluate(const double* const* w, const double* const* mat) const {
-  const int o = pred::orient<D>(w);
+  return evaluate(w, mat, pred::orient<D>(w));
+}
+
+template <int D>
+double Measure<D>::evaluate(const double* const* w, const double* const* mat, int o) const {
   if (config_.metric == Metric::dirichlet) {
     if (o <= 0) return std::numeric_limits<double>::infinity();
     if (config_.reference == DirichletReference::rest) {

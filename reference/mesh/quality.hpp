@@ -105,6 +105,15 @@ class Measure {
   double value_of(const double* const* world, const double* const* material) const {
     return evaluate(world, material);
   }
+  /// value_of() for a simplex already known to be positive in world space (its exact
+  /// orientation decided by the caller): the same value, without deciding it again.
+  double value_of_positive(const double* const* world, const double* const* material) const {
+    return evaluate(world, material, 1);
+  }
+  /// True iff values depend on the material corners (the rest energy's reference).
+  bool needs_material() const {
+    return config_.metric == Metric::dirichlet && config_.reference == DirichletReference::rest;
+  }
   /// Higher is better: q, or -E.
   double goodness_of(double value) const { return is_energy() ? -value : value; }
   /// The goodness of element e in world space.
@@ -120,6 +129,8 @@ class Measure {
 
  private:
   double evaluate(const double* const* w, const double* const* mat) const;
+  // The same, given the sign of w's exact orientation.
+  double evaluate(const double* const* w, const double* const* mat, int world_orientation) const;
   MeasureConfig config_;
 };
 

@@ -558,9 +558,11 @@ class Remesher {
   bool smoothing_target(VId v, const std::vector<Simplex<D>>& star, Point<D>& target) const;
   // The steepest ascent of RemeshConfig::smoothing_ascent, from world position p of v:
   // each position tried goes to consider(position), which updates plan if it is better.
+  // If plan_worst_element is given, it tracks the star's index of the element whose
+  // goodness is plan.worst, and the climb need not evaluate the star at plan.world again.
   template <class Consider>
   void climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p, Consider&& consider,
-                   SmoothingPlan& plan) const;
+                   SmoothingPlan& plan, const std::size_t* plan_worst_element) const;
   // The ascent's direction dir bent along the elements of the star whose measure a step of
   // length `shortest` would at least halve (op_smooth.cpp). False if that is no use.
   bool bend_along_blocking(VId v, const std::vector<Simplex<D>>& star, const Point<D>& p,

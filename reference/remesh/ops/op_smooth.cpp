@@ -167,6 +167,8 @@ bool Remesher<3>::smoothing_target(VId v, const std::vector<Simplex<3>>& star,
 // are constructions in floating point: each position is judged by `consider` exactly as
 // the Chebyshev centre's line search judges its own.
 namespace {
+// No element of a star (an index of none).
+constexpr std::size_t kNoElement = static_cast<std::size_t>(-1);
 // The steps of the ascent, as fractions of the star's mean edge length.
 constexpr std::array<double, 6> kAscentSteps = {0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625};
 // An element blocks the ascent if a step of this fraction would at least halve its measure.
@@ -176,7 +178,8 @@ constexpr double kBlockingStep = 0.025;
 template <int D>
 template <class Consider>
 void Remesher<D>::climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<D> p,
-                              Consider&& consider, SmoothingPlan& plan) const {
+                              Consider&& consider, SmoothingPlan& plan,
+                              const std::size_t* plan_worst_element) const {
   // The scale of the steps: the mean distance from v, where it is now, to the other
   // corners of its star's elements (a link vertex counted once per element holding it).
   double scale = 0;
@@ -199,9 +202,15 @@ void Remesher<D>::climb_worst(VId v, const std::vector<Simplex<D>>& star, Point<
   for (int iteration = 0; iteration < 4; ++iteration) {
     const Simplex<D>* worst = nullptr;
     double g_worst = std::numeric_limits<double>::infinity();
-    for (const auto& el : star) {
-      const double g = goodness_at(el, p);
-      if (g < g_worst) g_worst = g, worst = &el;
+    if (plan_worst_element && p == plan.world) {
+      // consider() evaluated the star here when it took this position.
+      if (*plan_worst_element != kNoElement) worst = &star[*plan_worst_element];
+      g_worst = plan.worst;
+    } else {
+      for (const auto& el : star) {
+        const double g = goodness_at(el, p);
+        if (g < g_worst) g_worst = g, worst = &el;
+      }
     }
     if (!worst || !std::isfinite(g_worst)) return;
     Point<D> dir;  // the gradient, then its direction
@@ -317,16 +326,41 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
   plan.reason = Reason::outside_star;  // the most informative failure seen
   const Point<D> x = m_.world(v);
   bool found = false;
+  // Once a move is found, a cheap necessary condition for a candidate to replace it, in
+  // world space only: every element positive and better than the plan's worst. Most
+  // candidates of the ascent fail it on one element, before their material position is
+  // looked up. The element that refused the last candidate is tried first: along a line
+  // the same one tends to refuse. (NaN goodness refuses nothing, as in consider below.)
+  std::size_t refuser = 0;
+  // The star's index of the element whose goodness is plan.worst (the first such), for the
+  // ascent, which starts from the plan's position.
+  std::size_t plan_worst_element = kNoElement;
+  auto may_beat_plan = [&](const Point<D>& world) {
+    for (std::size_t k = 0; k < star.size(); ++k) {
+      const std::size_t i = k == 0 ? refuser : (k - 1 < refuser ? k - 1 : k);
+      const auto w = corners_with(m_, star[i], Space::world, v, world.data());
+      const auto mat = corners_with(m_, star[i], Space::material, v, nullptr);  // unused
+      if (pred::orient<D>(w.data()) <= 0 ||
+          measure_.goodness_of(measure_.value_of_positive(w.data(), mat.data())) <= plan.worst) {
+        refuser = i;
+        return false;
+      }
+    }
+    return true;
+  };
+  const bool world_only = !measure_.needs_material();
   // Judges v at world position p: the plan takes it if every element of the star is
   // positive in both spaces there and its worst goodness is the best so far.
   auto consider = [&](const Point<D>& world) {
+    if (found && world_only && !may_beat_plan(world)) return;
     Point<D> material;
     if (!material_through_star<D>(m_, v, star, world, material)) return;
     bool valid = true;
     double worst = std::numeric_limits<double>::infinity();
-    for (const auto& el : star) {
-      const auto w = corners_with(m_, el, Space::world, v, world.data());
-      const auto mat = corners_with(m_, el, Space::material, v, material.data());
+    std::size_t worst_element = kNoElement;
+    for (std::size_t i = 0; i < star.size(); ++i) {
+      const auto w = corners_with(m_, star[i], Space::world, v, world.data());
+      const auto mat = corners_with(m_, star[i], Space::material, v, material.data());
       if (pred::orient<D>(w.data()) <= 0) {
         valid = false;
         plan.reason = Reason::inverted_world;
@@ -335,7 +369,8 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
         plan.reason = Reason::inverted_material;
       }
       if (!valid) break;
-      worst = std::min(worst, measure_.goodness_of(measure_.value_of(w.data(), mat.data())));
+      const double g = measure_.goodness_of(measure_.value_of_positive(w.data(), mat.data()));
+      if (g < worst) worst = g, worst_element = i;  // the first of the worst; NaN never
       // Once a move is found, a candidate whose star is already no better cannot replace
       // it: the rest of its star need not be evaluated (the plan is the same).
       if (found && !(worst > plan.worst)) {
@@ -347,6 +382,7 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
       plan.world = world;
       plan.material = material;
       plan.worst = worst;
+      plan_worst_element = worst_element;
       found = true;
     }
   };
@@ -355,7 +391,9 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
     for (int k = 0; k < D; ++k) world[k] = x[k] + s * (target[k] - x[k]);
     consider(world);
   }
-  if (D == 3 && cfg_.smoothing_ascent) climb_worst(v, star, found ? plan.world : x, consider, plan);
+  if (D == 3 && cfg_.smoothing_ascent)
+    climb_worst(v, star, found ? plan.world : x, consider, plan,
+                world_only ? &plan_worst_element : nullptr);
   if (found) plan.reason = Reason::ok;
   return plan;
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "fixtures.hpp"
 #include "reference/mesh/quality.hpp"
@@ -103,4 +104,31 @@ TEST(Quality, MeasureSignIsExact) {
   EXPECT_FALSE(q.is_bad(0.6, 0.5));
   EXPECT_TRUE(e.is_bad(50, 45));
   EXPECT_TRUE(e.is_bad(std::numeric_limits<double>::infinity(), 45));
+}
+
+TEST(Quality, ValueOfPositiveIsValueOf) {
+  // The smoothing plans skip the exact orientation that value_of() decides again when
+  // their caller has decided it: on positive tets the two must agree to the bit, for
+  // every measure. Regular, flattened and needle-like tets, and a material twin.
+  const double mat[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const double* m[4] = {mat[0], mat[1], mat[2], mat[3]};
+  for (const MeasureConfig& c :
+       {MeasureConfig{}, MeasureConfig{Metric::quality, TetHarmonic::plain},
+        MeasureConfig{Metric::dirichlet},
+        MeasureConfig{Metric::dirichlet, TetHarmonic::inverse_square, DirichletReference::rest},
+        MeasureConfig{Metric::dirichlet, TetHarmonic::inverse_square, DirichletReference::regular,
+                      DirichletForm::thesis}}) {
+    const Measure<3> measure(c);
+    EXPECT_EQ(measure.needs_material(),
+              c.metric == Metric::dirichlet && c.reference == DirichletReference::rest);
+    for (double z : {std::sqrt(2.0 / 3.0), 1e-3, 1e-12, 40.0}) {
+      double w[4][3];
+      for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 3; ++k) w[i][k] = kRegularTet[i][k];
+      w[3][2] = z;
+      const double* p[4] = {w[0], w[1], w[2], w[3]};
+      const double a = measure.value_of(p, m), b = measure.value_of_positive(p, m);
+      EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << measure.name() << " z = " << z;
+    }
+  }
 }
