@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """End-to-end benchmark of `revmesh run` and `revmesh replay`: prints Markdown tables.
 
-Sections (--only, comma-separated; default all but `big`):
+Sections (--only, comma-separated; default all but `big` and `scaled`):
   ladder   the bar (`generate box --h H`) twisted 180 deg in 100 steps with the defaults,
            for H in --ladder-h: tets in -> out, user CPU, s/step, us/tet/step,
            attempts/tet, kept/rejected, peak bytes/tet, final worst energy, steps ending
@@ -16,6 +16,10 @@ Sections (--only, comma-separated; default all but `big`):
   idle     the fixed cost of a step with nothing to remesh (a 1° twist), per tet.
   replay   `revmesh replay` of the trace of the H=0.125 bar twisted 180 deg in 40 steps.
   big      the ~100k-tet bar (H = 1/18) twisted 180 deg in 360 steps.
+  scaled   the ladder's bars with the twist scaled with H (180 deg x H / 0.25), so that
+           the surface travels the same number of element widths on every bar: the cost
+           of the same problem per element at every size; and the cost per tet of the
+           H = 0.125 and 0.0625 bars against the twist in element widths.
 
 Every figure is measured by this run (user CPU seconds and peak RSS from /usr/bin/time);
 nothing is asserted. Meshes and outputs go under --data (never in git).
@@ -161,6 +165,37 @@ RULE = "|---|---|---|---|---|---|---|---|---|---|"
 
 def ladder(b, hs, repeat):
     print("\n## Ladder: the bar twisted 180° in 100 steps, defaults (d_max 45)\n")
+    table(b, [(str(h), h, []) for h in hs], repeat, "ladder")
+
+
+def widths(h, degrees):
+    """How far the middle of the bar's faces (radius 0.5) travels, in element widths h."""
+    return math.radians(degrees) * 0.5 / h
+
+
+def scaled(b, hs, repeat):
+    print("\n## Scaled ladder: the same bars, the twist scaled with h (180° × h / 0.25, 100 "
+          "steps), so that the surface travels the same number of element widths on every "
+          f"bar ({widths(0.25, 180):.2f})\n")
+    table(b, [(f"{h} ({180 * h / 0.25:.4g}°)", h, ["--amount", f"{180 * h / 0.25:.6g}"])
+              for h in hs], repeat, "scaled")
+    print("\n### Cost per tet against the twist in element widths\n")
+    print("| bar `--h` | twist | surface travel (element widths) | tets | CPU s | µs / tet | "
+          "attempts / tet | steps above d_max | exit |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for h in (0.125, 0.0625):
+        for k in range(4):  # π, 2π, 4π and 8π element widths
+            degrees = 45 * 2**k * h / 0.125
+            r = b.run(f"widths_h{h}_{k}", ["--mesh", b.box(h), "--amount", f"{degrees:.6g}"])
+            n = r["tets_in"]
+            print(f"| {h} | {degrees:.4g}° | {widths(h, degrees):.2f} | {fmt_int(n)} | "
+                  f"{r['cpu']:.1f} | {r['cpu'] / n * 1e6:.0f} | "
+                  f"{(r['kept'] + r['rejected']) / n:.1f} | {r['above']} | {r['code']} |",
+                  flush=True)
+
+
+def table(b, rows, repeat, name):
+    """One row per (label, h, extra run arguments), then the cost exponents."""
     if repeat > 1:
         print(f"(Each bar run {repeat} times: CPU and peak B / tet are the medians, the CPU "
               "range in brackets; the runs are deterministic, so every other column is the "
@@ -168,8 +203,8 @@ def ladder(b, hs, repeat):
     print("| bar `--h` " + HEAD)
     print("|---" + RULE)
     xs, ys, zs = [], [], []
-    for h in hs:
-        runs = [b.run(f"ladder_h{h}", ["--mesh", b.box(h)]) for _ in range(repeat)]
+    for label, h, extra in rows:
+        runs = [b.run(f"{name}_h{h}", ["--mesh", b.box(h)] + extra) for _ in range(repeat)]
         cpus = sorted(x["cpu"] for x in runs)
         r = dict(runs[0], cpu=cpus[len(cpus) // 2],
                  rss=sorted(x["rss"] for x in runs)[len(runs) // 2])
@@ -181,7 +216,7 @@ def ladder(b, hs, repeat):
             cells = row.split(" | ")
             cells[1] += f" ({cpus[0]:.1f}–{cpus[-1]:.1f})"
             row = " | ".join(cells)
-        print(f"| {h} | " + row, flush=True)
+        print(f"| {label} | " + row, flush=True)
         xs.append(math.log(r["tets_in"]))
         ys.append(math.log(r["cpu"]))
         zs.append(math.log(max(r["kept"] + r["rejected"], 1)))
@@ -319,6 +354,8 @@ def main():
         replay(b)
     if "big" in sections:
         big(b)
+    if "scaled" in sections:
+        scaled(b, [float(h) for h in args.ladder_h.split(",")], max(1, args.repeat))
     print(f"\n(benchmark wall time {time.time() - t0:.0f} s)")
 
 
