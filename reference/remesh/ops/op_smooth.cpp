@@ -331,6 +331,9 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
   // candidates of the ascent fail it on one element, before their material position is
   // looked up. The element that refused the last candidate is tried first: along a line
   // the same one tends to refuse. (NaN goodness refuses nothing, as in consider below.)
+  // A candidate that passes keeps its elements' goodness in `seen` for consider.
+  thread_local std::vector<double> seen;
+  seen.resize(star.size());
   std::size_t refuser = 0;
   // The star's index of the element whose goodness is plan.worst (the first such), for the
   // ascent, which starts from the plan's position.
@@ -340,8 +343,11 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
       const std::size_t i = k == 0 ? refuser : (k - 1 < refuser ? k - 1 : k);
       const auto w = corners_with(m_, star[i], Space::world, v, world.data());
       const auto mat = corners_with(m_, star[i], Space::material, v, nullptr);  // unused
-      if (pred::orient<D>(w.data()) <= 0 ||
-          measure_.goodness_of(measure_.value_of_positive(w.data(), mat.data())) <= plan.worst) {
+      const bool refused =
+          pred::orient<D>(w.data()) <= 0 ||
+          (seen[i] = measure_.goodness_of(measure_.value_of_positive(w.data(), mat.data()))) <=
+              plan.worst;
+      if (refused) {
         refuser = i;
         return false;
       }
@@ -352,7 +358,9 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
   // Judges v at world position p: the plan takes it if every element of the star is
   // positive in both spaces there and its worst goodness is the best so far.
   auto consider = [&](const Point<D>& world) {
-    if (found && world_only && !may_beat_plan(world)) return;
+    // Past may_beat_plan, the world orientations are known and the goodness is in `seen`.
+    const bool seen_all = found && world_only;
+    if (seen_all && !may_beat_plan(world)) return;
     Point<D> material;
     if (!material_through_star<D>(m_, v, star, world, material)) return;
     bool valid = true;
@@ -361,7 +369,7 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
     for (std::size_t i = 0; i < star.size(); ++i) {
       const auto w = corners_with(m_, star[i], Space::world, v, world.data());
       const auto mat = corners_with(m_, star[i], Space::material, v, material.data());
-      if (pred::orient<D>(w.data()) <= 0) {
+      if (!seen_all && pred::orient<D>(w.data()) <= 0) {
         valid = false;
         plan.reason = Reason::inverted_world;
       } else if (cfg_.control_mesh && pred::orient<D>(mat.data()) <= 0) {
@@ -369,7 +377,9 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
         plan.reason = Reason::inverted_material;
       }
       if (!valid) break;
-      const double g = measure_.goodness_of(measure_.value_of_positive(w.data(), mat.data()));
+      const double g = seen_all
+                           ? seen[i]
+                           : measure_.goodness_of(measure_.value_of_positive(w.data(), mat.data()));
       if (g < worst) worst = g, worst_element = i;  // the first of the worst; NaN never
       // Once a move is found, a candidate whose star is already no better cannot replace
       // it: the rest of its star need not be evaluated (the plan is the same).
