@@ -343,11 +343,10 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_smoothing(
       const std::size_t i = k == 0 ? refuser : (k - 1 < refuser ? k - 1 : k);
       const auto w = corners_with(m_, star[i], Space::world, v, world.data());
       const auto mat = corners_with(m_, star[i], Space::material, v, nullptr);  // unused
-      const bool refused =
-          pred::orient<D>(w.data()) <= 0 ||
-          (seen[i] = measure_.goodness_of(measure_.value_of_positive(w.data(), mat.data()))) <=
-              plan.worst;
-      if (refused) {
+      const bool positive = pred::orient<D>(w.data()) > 0;
+      if (positive)
+        seen[i] = measure_.goodness_of(measure_.value_of_positive(w.data(), mat.data()));
+      if (!positive || seen[i] <= plan.worst) {
         refuser = i;
         return false;
       }
