@@ -1200,9 +1200,12 @@ bool world_certified(const Mesh<D>& m, const CheckOptions& opt, const CheckRepor
 template <int D>
 CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const CheckOptions& opt) {
   CheckReport r;
+  // This runs after every operation: its lists are scratch whose room is reused from call
+  // to call (thread_local; nothing below calls check_operation again).
   // The region after: added elements and the stars of moved vertices.
-  std::vector<EId> after_ids;
-  std::vector<std::uint8_t> is_added;
+  thread_local std::vector<EId> after_ids;
+  thread_local std::vector<std::uint8_t> is_added;
+  after_ids.clear();
   for (const auto& s : fp.added) {
     const EId e = m.find_element(s);
     if (e == kNone) {
@@ -1222,7 +1225,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // removed elements and the new vertices, if alive, must each be in an element. (A mesh
   // given with isolated vertices is fine: check_mesh does not judge them.)
   {
-    std::vector<VId> held(fp.new_vertices.begin(), fp.new_vertices.end());
+    thread_local std::vector<VId> held;
+    held.assign(fp.new_vertices.begin(), fp.new_vertices.end());
     for (const auto& s : fp.removed) held.insert(held.end(), s.begin(), s.end());
     std::sort(held.begin(), held.end());
     held.erase(std::unique(held.begin(), held.end()), held.end());
@@ -1237,7 +1241,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
         r.add(std::move(viol), opt.max_examples);
       }
   }
-  std::vector<Simplex<D>> survivors;
+  thread_local std::vector<Simplex<D>> survivors;
+  survivors.clear();
   for (VId v : fp.moved)
     for (EId e : m.incident(v))
       if (std::find(after_ids.begin(), after_ids.end(), e) == after_ids.end()) {
@@ -1296,14 +1301,17 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
       r.add(std::move(viol), opt.max_examples);
     }
   // I4: the region's boundary is kept, except mesh-boundary facets re-tessellated flat.
-  std::vector<Simplex<D>> after_simplices;
+  thread_local std::vector<Simplex<D>> after_simplices, before_simplices;
+  after_simplices.clear();
   for (EId e : after_ids) after_simplices.push_back(m.element(e));
-  std::vector<Simplex<D>> before_simplices = fp.removed;
+  before_simplices.assign(fp.removed.begin(), fp.removed.end());
   before_simplices.insert(before_simplices.end(), survivors.begin(), survivors.end());
   thread_local std::vector<std::pair<Facet<D>, int>> rb, ab;  // scratch
   region_boundary<D>(before_simplices, rb);
   region_boundary<D>(after_simplices, ab);
-  std::vector<std::pair<Facet<D>, int>> only_before, only_after;
+  thread_local std::vector<std::pair<Facet<D>, int>> only_before, only_after;
+  only_before.clear();
+  only_after.clear();
   std::set_difference(rb.begin(), rb.end(), ab.begin(), ab.end(), std::back_inserter(only_before));
   std::set_difference(ab.begin(), ab.end(), rb.begin(), rb.end(), std::back_inserter(only_after));
   // I4: exact measure of the region before equals after, in both spaces. The signed
@@ -1312,7 +1320,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // same before and after and none of its vertices moved, the two measures are equal
   // exactly, and this is certified without summing. Otherwise the exact sums decide.
   bool boundary_vertex_moved = false;
-  std::vector<VId> on_boundary;  // the vertices of the region's boundary (when it is kept)
+  thread_local std::vector<VId> on_boundary;  // the vertices of the region's boundary (when kept)
+  on_boundary.clear();
   if (only_before.empty() && only_after.empty()) {
     for (const auto& [key, parity] : rb)
       on_boundary.insert(on_boundary.end(), key.begin(), key.end());
@@ -1347,7 +1356,9 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
       r.add(std::move(v), opt.max_examples);
     }
   }
-  std::vector<std::pair<Facet<D>, bool>> leftover;  // changed boundary facets, was_before
+  thread_local std::vector<std::pair<Facet<D>, bool>>
+      leftover;  // changed boundary facets, was_before
+  leftover.clear();
   auto leftover_problem = [&](const Facet<D>& key, bool was_before) {
     // Such a facet must be on the mesh boundary: no element outside the region holds it.
     const auto holders = m.elements_containing(key.data(), D);
@@ -1364,7 +1375,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
     }
     leftover.push_back({key, was_before});
   };
-  std::vector<int> leftover_parity;  // the orientation of each, as region_boundary gives it
+  thread_local std::vector<int> leftover_parity;  // the orientation of each (region_boundary's)
+  leftover_parity.clear();
   for (const auto& [key, parity] : only_before)
     leftover_problem(key, true), leftover_parity.push_back(parity);
   for (const auto& [key, parity] : only_after)
@@ -1443,7 +1455,9 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // elements with the rule for changed elements).
   // Stars that gained or lost elements are checked in full; stars that only moved (around
   // the survivors' vertices), for their winding.
-  std::vector<VId> changed, moved;
+  thread_local std::vector<VId> changed, moved;
+  changed.clear();
+  moved.clear();
   for (const auto& s : fp.added) changed.insert(changed.end(), s.begin(), s.end());
   for (const auto& s : fp.removed) changed.insert(changed.end(), s.begin(), s.end());
   for (const auto& s : survivors) moved.insert(moved.end(), s.begin(), s.end());
@@ -1484,7 +1498,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   std::vector<VId> common;  // of the region before
   VId centre = kNone;       // of the region after (new_star_centre), if it is a star
   if (opt.material_valid_before && certified && !r.has(Invariant::I1_material)) {
-    std::vector<VId> known;  // the vertices of the region before (removed and survivors)
+    thread_local std::vector<VId> known;  // the vertices of the region before (removed, survivors)
+    known.clear();
     for (const auto& s : before_simplices) known.insert(known.end(), s.begin(), s.end());
     known.insert(known.end(), fp.new_vertices.begin(), fp.new_vertices.end());
     std::sort(known.begin(), known.end());
