@@ -848,7 +848,9 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
     }
   }
   if (!opt.manifold) return r;
-  std::vector<VId> verts;
+  thread_local std::vector<VId> verts, moved;  // scratch, as es
+  verts.clear();
+  moved.clear();
   for (VId v : stars_changed)
     if (m.vertex_alive(v)) verts.push_back(v);
   std::sort(verts.begin(), verts.end());
@@ -864,7 +866,6 @@ CheckReport check_region_impl(const Mesh<D>& m, const std::vector<EId>& elements
   }
   // Stars whose elements are the same but some of whose vertices moved: only the winding
   // (of an interior vertex) can have changed.
-  std::vector<VId> moved;
   for (VId v : stars_moved)
     if (m.vertex_alive(v) && !std::binary_search(verts.begin(), verts.end(), v)) moved.push_back(v);
   std::sort(moved.begin(), moved.end());

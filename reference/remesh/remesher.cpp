@@ -429,7 +429,11 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
 // The acceptance rule, from the footprint of the change alone.
 template <int D>
 Reason Remesher<D>::judge(const Footprint<D>& fp, bool windings) {
-  std::vector<EId> after;
+  // Scratch whose room is reused (this judges every operation built; a nested operation's
+  // judge returns before the enclosing one's begins).
+  thread_local std::vector<EId> after;
+  thread_local std::vector<VId> verts;
+  after.clear();
   for (const auto& s : fp.added) after.push_back(m_.find_element(s));
   const std::size_t n_added = after.size();
   for (VId v : fp.moved)
@@ -468,7 +472,7 @@ Reason Remesher<D>::judge(const Footprint<D>& fp, bool windings) {
   if (!windings) return Reason::ok;
   // Positive elements can still wrap twice around a vertex (when the deformation has
   // folded the world mesh): no star the change touches may end up doing that.
-  std::vector<VId> verts;
+  verts.clear();
   for (EId e : after)
     for (VId v : m_.element(e)) verts.push_back(v);
   std::sort(verts.begin(), verts.end());
