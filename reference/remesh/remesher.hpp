@@ -379,9 +379,13 @@ class Remesher {
   /// The link condition of the edge keep-gone (which must be one): merging them keeps the
   /// mesh a manifold (3D: with a ghost vertex at the boundary).
   Reason link_condition(VId keep, VId gone) const;
+  struct SmoothingPlan;
   /// Whether the contraction could be kept at all (op_contract.cpp), before building it:
   /// what attempt() would refuse of its end states (orientation in both spaces, goodness).
-  Reason contraction_outlook(VId keep, VId gone) const;
+  /// If it is ok because keep's smoothing would be kept, `planned` is that smoothing (the
+  /// plan smooth_vertex() will make once the contraction is built); else its reason is
+  /// not ok.
+  Reason contraction_outlook(VId keep, VId gone, SmoothingPlan& planned) const;
   /// Edge contraction as a half-edge collapse: `gone` is merged into `keep` (which stays
   /// where it is), the elements on the edge disappear, then `keep` is smoothed; all one
   /// operation, judged by the acceptance rule.
@@ -398,6 +402,9 @@ class Remesher {
   /// the way; its material position follows by barycentric interpolation through its old
   /// star. Judged by the acceptance rule.
   Reason smooth_vertex(VId v);
+  /// smooth_vertex() as `plan` says (planned for v's star as it is now), inside an
+  /// enclosing operation (no rejection memory).
+  Reason smooth_vertex_as_planned(VId v, const SmoothingPlan& plan);
   /// Boundary smoothing: a boundary vertex moves within its flat boundary, on one exact
   /// line (2D) or plane (3D) in both spaces, or along a feature edge (3D); corners never
   /// move (op_boundary_smooth.cpp). Its world position follows the deformation

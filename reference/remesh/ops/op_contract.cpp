@@ -78,7 +78,8 @@ Reason Remesher<2>::link_condition(VId keep, VId gone) const {
 // the state it really reaches (including what cannot be foreseen here: the stars'
 // winding).
 template <int D>
-Reason Remesher<D>::contraction_outlook(VId keep, VId gone) const {
+Reason Remesher<D>::contraction_outlook(VId keep, VId gone, SmoothingPlan& planned) const {
+  planned.reason = Reason::degenerate;  // not planned
   // Scratch, its room reused from call to call: this runs for every contraction tried.
   thread_local std::vector<Simplex<D>> removed, reattached, kept_old, star_after;
   removed.clear();
@@ -148,7 +149,9 @@ Reason Remesher<D>::contraction_outlook(VId keep, VId gone) const {
   double worst_before = worst_removed();
   for (const auto& s : kept_old)
     worst_before = std::min(worst_before, goodness(s, nullptr, nullptr));
-  return plan.worst > worst_before ? Reason::ok : Reason::no_improvement;
+  if (!(plan.worst > worst_before)) return Reason::no_improvement;
+  planned = plan;
+  return Reason::ok;
 }
 
 // The collapse itself is the same in 2D and 3D; only the precondition differs (the 3D
@@ -165,7 +168,8 @@ Reason Remesher<D>::contract_edge(VId keep, VId gone) {
   // sorted), and it almost never refuses (on the h = 0.0625 bar, 3,700 of 230,000
   // contractions tried). The order only decides which reason a refusal is counted under.
   why = contraction_allowed(keep, gone);
-  if (why == Reason::ok) why = contraction_outlook(keep, gone);
+  SmoothingPlan planned;  // keep's smoothing, if the outlook made it
+  if (why == Reason::ok) why = contraction_outlook(keep, gone, planned);
   if (why == Reason::ok) why = link_condition(keep, gone);
   if (why != Reason::ok) {
     note(op, why);
@@ -186,14 +190,18 @@ Reason Remesher<D>::contract_edge(VId keep, VId gone) {
                       for (const auto& s : reattached) m_.add_element(s);
                       m_.remove_vertex(gone);
                       // Smoothing the kept vertex is part of the contraction; it is kept
-                      // only if it helps.
-                      if (!m_.is_boundary_vertex(keep)) smooth_vertex(keep);
+                      // only if it helps. Its star is now star_after of the outlook, so
+                      // the outlook's plan, if it made one, is the plan.
+                      if (planned.reason == Reason::ok)
+                        smooth_vertex_as_planned(keep, planned);
+                      else if (!m_.is_boundary_vertex(keep))
+                        smooth_vertex(keep);
                       return Reason::ok;
                     }));
 }
 
-template Reason Remesher<2>::contraction_outlook(VId, VId) const;
-template Reason Remesher<3>::contraction_outlook(VId, VId) const;
+template Reason Remesher<2>::contraction_outlook(VId, VId, SmoothingPlan&) const;
+template Reason Remesher<3>::contraction_outlook(VId, VId, SmoothingPlan&) const;
 template Reason Remesher<2>::contract_edge(VId, VId);
 template Reason Remesher<3>::contract_edge(VId, VId);
 

@@ -431,11 +431,16 @@ Reason Remesher<D>::smooth_vertex(VId v) {
     note(Op::smoothing, plan.reason);
     return remembered(key, plan.reason);
   }
-  return remembered(key, attempt(Op::smoothing, [&] {
-                      m_.set_world(v, plan.world);
-                      m_.set_material(v, plan.material);
-                      return Reason::ok;
-                    }));
+  return remembered(key, smooth_vertex_as_planned(v, plan));
+}
+
+template <int D>
+Reason Remesher<D>::smooth_vertex_as_planned(VId v, const SmoothingPlan& plan) {
+  return attempt(Op::smoothing, [&] {
+    m_.set_world(v, plan.world);
+    m_.set_material(v, plan.material);
+    return Reason::ok;
+  });
 }
 
 template Reason Remesher<2>::can_smooth_vertex(VId) const;
@@ -448,5 +453,7 @@ template std::vector<Simplex<2>> Remesher<2>::star_simplices(VId) const;
 template std::vector<Simplex<3>> Remesher<3>::star_simplices(VId) const;
 template Reason Remesher<2>::smooth_vertex(VId);
 template Reason Remesher<3>::smooth_vertex(VId);
+template Reason Remesher<2>::smooth_vertex_as_planned(VId, const SmoothingPlan&);
+template Reason Remesher<3>::smooth_vertex_as_planned(VId, const SmoothingPlan&);
 
 }  // namespace revmesh
