@@ -150,20 +150,19 @@ void Remesher<D>::smoothing_pass(std::vector<EId>& A) {
 template <int D>
 std::vector<EId> Remesher<D>::improve_element(EId t) {
   std::vector<EId> A = {t};
-  auto done = [&] { return settled(A); };
   for (int it = 0; it < cfg_.iterations; ++it) {
     for (int round = 0; round < cfg_.max_topological_rounds; ++round) {
       bool changed = false;
       timed(Pass::topological, [&] { changed = topological_pass(A); });
-      if (done()) return A;
+      if (settled(A)) return A;
       if (!changed) break;
     }
     timed(Pass::contraction, [&] { contraction_pass(A); });
-    if (done()) return A;
+    if (settled(A)) return A;
     timed(Pass::insertion, [&] { insertion_pass(A); });
-    if (done()) return A;
+    if (settled(A)) return A;
     timed(Pass::smoothing, [&] { smoothing_pass(A); });
-    if (done()) return A;
+    if (settled(A)) return A;
   }
   return A;
 }
@@ -184,6 +183,25 @@ std::size_t Remesher<D>::remesh_step() {
   return remesh_step(bad_elements());
 }
 
+// The elements of `bad`, worst first, each one still bad when its turn comes. The
+// simplices are listed first: a slot may be freed, or reused by another element, before
+// its turn.
+template <int D>
+template <class F>
+std::vector<Simplex<D>> Remesher<D>::visit_still_bad(BadList& bad, F&& f) {
+  std::sort(bad.begin(), bad.end());
+  std::vector<Simplex<D>> listed;
+  listed.reserve(bad.size());
+  for (const auto& [g, e] : bad) listed.push_back(m_.element(e));
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const EId e = bad[k].second;
+    if (!m_.element_alive(e) || m_.element(e) != listed[k]) continue;
+    if (!is_bad_goodness(measure_.goodness(m_, e))) continue;
+    f(e, listed[k]);
+  }
+  return listed;
+}
+
 // Algorithm 1: the bad elements, worst first; each one still bad when its turn comes
 // is improved.
 template <int D>
@@ -198,20 +216,12 @@ std::size_t Remesher<D>::remesh_step(BadList bad) {
     bool& in_step;
     ~Leave() { in_step = false; }
   } leave{in_step_};
-  std::sort(bad.begin(), bad.end());
-  std::vector<Simplex<D>> originals;
-  originals.reserve(bad.size());
-  for (const auto& [g, e] : bad) originals.push_back(m_.element(e));
   const bool sweep = D == 3 && cfg_.closing_sweep;
   std::vector<EId> changed;  // what the kept operations created or changed (for the sweep)
-  for (std::size_t k = 0; k < bad.size(); ++k) {
-    const EId e = bad[k].second;
-    // The slot may have been freed, or reused by another element, since the sort.
-    if (!m_.element_alive(e) || m_.element(e) != originals[k]) continue;
-    if (!is_bad_goodness(measure_.goodness(m_, e))) continue;
+  std::vector<Simplex<D>> originals = visit_still_bad(bad, [&](EId e, const Simplex<D>&) {
     const std::vector<EId> A = improve_element(e);
     if (sweep) changed.insert(changed.end(), A.begin(), A.end());
-  }
+  });
   if (sweep) {
     for (const auto& [g, e] : bad) changed.push_back(e);
     closing_sweep(std::move(originals), std::move(changed));
@@ -236,17 +246,10 @@ void Remesher<D>::closing_sweep(std::vector<Simplex<D>> before, std::vector<EId>
     const double g = measure_.goodness(m_, e);
     if (is_bad_goodness(g)) bad.emplace_back(g, e);
   }
-  std::sort(bad.begin(), bad.end());
-  std::vector<Simplex<D>> now;
-  now.reserve(bad.size());
-  for (const auto& [g, e] : bad) now.push_back(m_.element(e));
-  for (std::size_t k = 0; k < bad.size(); ++k) {
-    const EId e = bad[k].second;
-    if (!m_.element_alive(e) || m_.element(e) != now[k]) continue;
-    if (!is_bad_goodness(measure_.goodness(m_, e))) continue;
+  visit_still_bad(bad, [&](EId e, const Simplex<D>& s) {
     // Counted as repaired when the working set it ends with (itself and what the sweep
     // changed) is settled.
-    if (std::binary_search(before.begin(), before.end(), key(now[k]))) {
+    if (std::binary_search(before.begin(), before.end(), key(s))) {
       // Had its turn: Algorithm 9 found nothing then, but its neighbourhood has changed.
       std::vector<EId> A = {e};
       timed(Pass::smoothing, [&] { smoothing_pass(A); });
@@ -255,7 +258,7 @@ void Remesher<D>::closing_sweep(std::vector<Simplex<D>> before, std::vector<EId>
       // Made bad during the step: its first turn.
       ++stats_.swept_newly_bad[settled(improve_element(e))];
     }
-  }
+  });
 }
 
 template class Remesher<2>;

@@ -548,6 +548,11 @@ class Remesher {
   // A kept top-level change: the stars of every vertex it touched changed now.
   void touch(const Footprint<D>& fp);
   void merge_touched(std::vector<EId>& A) const;
+  // Calls f(e, s) for each element e of `bad` (sorted here, worst first) that is still the
+  // simplex s it was when listed and still bad when its turn comes (passes.cpp). Returns
+  // the simplices as listed.
+  template <class F>
+  std::vector<Simplex<D>> visit_still_bad(BadList& bad, F&& f);
   // Algorithm 9's goal for a working set: empty, or its worst element no longer bad.
   bool settled(const std::vector<EId>& A) const {
     return A.empty() || !is_bad_goodness(worst_goodness(A));
