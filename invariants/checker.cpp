@@ -907,19 +907,6 @@ CheckReport check_local(const Mesh<D>& m, const std::vector<EId>& elements,
 
 namespace {
 
-// The vertices every simplex of ss holds (sorted).
-template <int D>
-std::vector<VId> common_vertices(const std::vector<Simplex<D>>& ss) {
-  if (ss.empty()) return {};
-  std::vector<VId> out(ss[0].begin(), ss[0].end());
-  std::sort(out.begin(), out.end());
-  for (const auto& s : ss)
-    out.erase(std::remove_if(out.begin(), out.end(),
-                             [&](VId v) { return std::find(s.begin(), s.end(), v) == s.end(); }),
-              out.end());
-  return out;
-}
-
 // Oriented facets appearing once in a set of simplices (the region's boundary), as
 // (sorted key, parity) pairs in increasing order, into out. Each facet is packed into one
 // 128-bit integer (its sorted ids, 31 bits each, then the parity), so that the sort that
@@ -1148,7 +1135,8 @@ template <int D>
 VId new_star_centre(const Mesh<D>& m, const std::vector<EId>& after_ids,
                     const std::vector<Simplex<D>>& after_simplices,
                     const std::vector<VId>& on_boundary) {
-  std::vector<EId> distinct = after_ids;
+  thread_local std::vector<EId> distinct;  // scratch, its room reused
+  distinct.assign(after_ids.begin(), after_ids.end());
   std::sort(distinct.begin(), distinct.end());
   distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
   // Every element after holds c, so they are among c's star: as many means the same.
@@ -1184,7 +1172,7 @@ bool wound_once(const Mesh<D>& m, VId c, Space sp) {
 // boundary wound once before.
 template <int D, class BeforePositive>
 bool world_certified(const Mesh<D>& m, const CheckOptions& opt, const CheckReport& r,
-                     bool positive_after, const std::vector<VId>& common_before, VId centre,
+                     bool positive_after, const CommonVertices<D>& common_before, VId centre,
                      const std::vector<VId>& on_boundary, BeforePositive before_positive) {
   if (!opt.world || !opt.world_memo || !positive_after || r.has(Invariant::I2_world)) return false;
   const WorldWindingMemo& memo = *opt.world_memo;
@@ -1496,8 +1484,8 @@ CheckReport check_operation(const Mesh<D>& m, const Footprint<D>& fp, const Chec
   // once, and it is embedded too. The argument above then goes on unchanged.
   CheckOptions local_opt = opt;
   bool topology_known = false, world_known = false;
-  std::vector<VId> common;  // of the region before
-  VId centre = kNone;       // of the region after (new_star_centre), if it is a star
+  CommonVertices<D> common;  // of the region before
+  VId centre = kNone;        // of the region after (new_star_centre), if it is a star
   if (opt.material_valid_before && certified && !r.has(Invariant::I1_material)) {
     thread_local std::vector<VId> known;  // the vertices of the region before (removed, survivors)
     known.clear();

@@ -9,7 +9,7 @@
 
 #include <algorithm>
 #include <cstring>
-#include <map>
+#include <utility>
 #include <vector>
 
 #include "reference/mesh/mesh.hpp"
@@ -37,56 +37,80 @@ struct Footprint {
   ///@{
   std::vector<EId> removed_ids, added_ids;
   ///@}
-  /// Positions before the range of every moved or removed vertex.
-  std::map<VId, VertexState> before;
+  /// Positions before the range of every moved or removed vertex, sorted by vertex (a
+  /// flat map: a footprint is rebuilt for every candidate operation, into the same room).
+  std::vector<std::pair<VId, VertexState>> before;
 
   /// True iff the range changed nothing.
   bool empty() const {
     return removed.empty() && added.empty() && new_vertices.empty() && moved.empty() &&
            removed_vertices.empty();
   }
+  /// Empties every list, keeping its room.
+  void clear() {
+    removed.clear();
+    added.clear();
+    new_vertices.clear();
+    moved.clear();
+    removed_vertices.clear();
+    removed_ids.clear();
+    added_ids.clear();
+    before.clear();
+  }
   /// Position of v in space s before the range (v must have existed then): from `before`,
   /// else its position in m now.
   const Point<D>& position_before(const Mesh<D>& m, Space s, VId v) const {
-    auto it = before.find(v);
-    if (it == before.end()) return m.position(s, v);
+    auto it = std::lower_bound(before.begin(), before.end(), v,
+                               [](const auto& entry, VId id) { return entry.first < id; });
+    if (it == before.end() || it->first != v) return m.position(s, v);
     return s == Space::world ? it->second.world : it->second.material;
   }
 };
 
 /// Footprint of the journal records from `begin` (a Mesh::mark()) to the end of m's
-/// journal, with m as it is now. Changes undone inside the range cancel out; an element
-/// removed and re-added with the same vertices counts as removed and added.
+/// journal, with m as it is now, into fp (its lists' room reused). Changes undone inside
+/// the range cancel out; an element removed and re-added with the same vertices counts as
+/// removed and added.
 template <int D>
-Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
-  Footprint<D> fp;
+void footprint_since(const Mesh<D>& m, std::size_t begin, Footprint<D>& fp) {
+  fp.clear();
   const auto& j = m.journal();
-  std::vector<EId> added_ids;  // element slots created in the range (may repeat)
-  std::vector<VId> new_ids;
+  std::vector<EId>& added_ids = fp.added_ids;  // element slots created in the range
+  std::vector<VId>& new_ids = fp.new_vertices;
   auto erase_one = [](std::vector<std::int32_t>& v, std::int32_t x) {
     auto it = std::find(v.begin(), v.end(), x);
     if (it == v.end()) return false;
     v.erase(it);
     return true;
   };
-  // Positions are recorded as they were *before* the range, so walk the records
-  // backwards: the oldest record of a vertex is the last one we apply.
+  // A vertex's position before the range is the one its oldest record of each space
+  // saved (a removal saves both); a space without a record has not changed.
+  for (std::size_t k = begin; k < j.size(); ++k) {
+    const RecordKind kind = j[k].kind;
+    if (kind == RecordKind::set_world || kind == RecordKind::set_material ||
+        kind == RecordKind::remove_vertex)
+      fp.before.push_back({j[k].id, {}});
+  }
+  std::sort(fp.before.begin(), fp.before.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  fp.before.erase(std::unique(fp.before.begin(), fp.before.end(),
+                              [](const auto& a, const auto& b) { return a.first == b.first; }),
+                  fp.before.end());
+  for (auto& [v, st] : fp.before) st = {m.world(v), m.material(v)};
+  // Walked backwards, the oldest record of a vertex is the last one applied.
+  auto state_of = [&](VId v) -> typename Footprint<D>::VertexState& {
+    return std::lower_bound(fp.before.begin(), fp.before.end(), v,
+                            [](const auto& entry, VId id) { return entry.first < id; })
+        ->second;
+  };
   for (std::size_t k = j.size(); k-- > begin;) {
     const Record& r = j[k];
-    if (r.kind == RecordKind::set_world || r.kind == RecordKind::set_material ||
-        r.kind == RecordKind::remove_vertex) {
-      auto it = fp.before.find(r.id);
-      typename Footprint<D>::VertexState st =
-          it != fp.before.end()
-              ? it->second
-              : typename Footprint<D>::VertexState{m.world(r.id), m.material(r.id)};
-      if (r.kind == RecordKind::set_world) st.world = j.position(r);
-      if (r.kind == RecordKind::set_material) st.material = j.position(r);
-      if (r.kind == RecordKind::remove_vertex) {
-        st.world = j.position(r, 0);
-        st.material = j.position(r, 1);
-      }
-      fp.before[r.id] = st;
+    if (r.kind == RecordKind::set_world) state_of(r.id).world = j.position(r);
+    if (r.kind == RecordKind::set_material) state_of(r.id).material = j.position(r);
+    if (r.kind == RecordKind::remove_vertex) {
+      auto& st = state_of(r.id);
+      st.world = j.position(r, 0);
+      st.material = j.position(r, 1);
     }
   }
   for (std::size_t k = begin; k < j.size(); ++k) {
@@ -113,22 +137,30 @@ Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
     }
   }
   for (EId e : added_ids) fp.added.push_back(m.element(e));
-  fp.added_ids = added_ids;
-  fp.new_vertices = new_ids;
   // Created vertices have no "before"; a removed-then-recreated slot is both.
-  for (VId v : new_ids) {
-    if (std::find(fp.removed_vertices.begin(), fp.removed_vertices.end(), v) ==
-        fp.removed_vertices.end())
-      fp.before.erase(v);
-  }
+  auto in = [](const std::vector<VId>& list, VId v) {
+    return std::find(list.begin(), list.end(), v) != list.end();
+  };
+  fp.before.erase(std::remove_if(fp.before.begin(), fp.before.end(),
+                                 [&](const auto& entry) {
+                                   return in(new_ids, entry.first) &&
+                                          !in(fp.removed_vertices, entry.first);
+                                 }),
+                  fp.before.end());
   auto same = [](const Point<D>& a, const Point<D>& b) {
     return std::memcmp(a.data(), b.data(), sizeof a) == 0;
   };
   for (const auto& [v, st] : fp.before) {
-    if (!m.vertex_alive(v)) continue;
-    if (std::find(new_ids.begin(), new_ids.end(), v) != new_ids.end()) continue;
+    if (!m.vertex_alive(v) || in(new_ids, v)) continue;
     if (!same(st.world, m.world(v)) || !same(st.material, m.material(v))) fp.moved.push_back(v);
   }
+}
+
+/// The same, as a new footprint.
+template <int D>
+Footprint<D> footprint_since(const Mesh<D>& m, std::size_t begin) {
+  Footprint<D> fp;
+  footprint_since(m, begin, fp);
   return fp;
 }
 

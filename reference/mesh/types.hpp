@@ -2,6 +2,7 @@
 /// Basic vocabulary shared by every module: ids, points, simplices, spaces.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -59,6 +60,38 @@ Facet<D> facet_of(const Simplex<D>& s, int i) {
     f[1] = t;
   }
   return f;
+}
+
+/// The vertex ids that every simplex of a list holds, sorted: at most D+1, held in place
+/// (the checker and replay ask this of every operation they judge).
+template <int D>
+struct CommonVertices {
+  std::array<VId, D + 1> ids{};                    ///< the first count() are the common vertices
+  std::size_t count = 0;                           ///< how many there are
+  const VId* begin() const { return ids.data(); }  ///< The first.
+  const VId* end() const { return ids.data() + count; }   ///< Past the last.
+  std::size_t size() const { return count; }              ///< How many.
+  bool empty() const { return count == 0; }               ///< None.
+  VId operator[](std::size_t i) const { return ids[i]; }  ///< The i-th smallest.
+  /// The same ids.
+  bool operator==(const CommonVertices& o) const {
+    return std::equal(begin(), end(), o.begin(), o.end());
+  }
+};
+
+/// The vertices common to every simplex of ss, sorted (none for an empty list).
+template <int D>
+CommonVertices<D> common_vertices(const std::vector<Simplex<D>>& ss) {
+  CommonVertices<D> out;
+  if (ss.empty()) return out;
+  Simplex<D> first = ss[0];
+  std::sort(first.begin(), first.end());
+  for (VId v : first)
+    if (std::all_of(ss.begin(), ss.end(), [&](const Simplex<D>& s) {
+          return std::find(s.begin(), s.end(), v) != s.end();
+        }))
+      out.ids[out.count++] = v;
+  return out;
 }
 
 /// "world" or "material".

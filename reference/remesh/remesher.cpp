@@ -355,7 +355,9 @@ Reason Remesher<D>::attempt(Op op, FunctionRef<Reason()> mutate, bool nested_pie
     return r;  // the transaction rolls back
   }
   // The change as plain data, judged and (in local mode) verified from the same copy.
-  const Footprint<D> fp = footprint_since(m_, begin);
+  if (footprints_.size() < open_.size()) footprints_.resize(open_.size());
+  Footprint<D>& fp = footprints_[open_.size() - 1];
+  footprint_since(m_, begin, fp);
   // In local mode the verification of a top-level operation computes the winding of every
   // star the change touched anyway (check_operation), so the acceptance rule takes its
   // not_injective verdict from there instead of computing the same windings twice.

@@ -17,6 +17,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -267,8 +268,8 @@ class RejectionMemory {
 
 /// The boundary neighbours u of v whose edge v-u is a crease (3D): its two boundary facets
 /// are not coplanar, in world or in material space (op_boundary_smooth.cpp). Boundary
-/// smoothing and contraction along a feature edge use it. Decided exactly.
-std::vector<VId> crease_neighbours(const Mesh<3>& m, VId v);
+/// smoothing and contraction along a feature edge use it. Decided exactly. Into out.
+void crease_neighbours(const Mesh<3>& m, VId v, std::vector<VId>& out);
 
 /// An invariant violated inside revmesh: a bug (exit code 3). Thrown by attempt() when the
 /// verification (RemeshConfig::verify) finds a violation after an operation the acceptance
@@ -615,6 +616,11 @@ class Remesher {
     if (!open_.empty() && open_.back().reported && open_.back().split) flush_piece(open_.back());
   }
   std::vector<Open> open_;
+  // attempt()'s footprint of the change, one per depth of open operations (a nested
+  // operation's is built while its enclosing one's is not yet): rebuilt for every
+  // candidate built, into the same room. A deque, so that a deeper one added leaves the
+  // references to the others valid.
+  std::deque<Footprint<D>> footprints_;
   std::vector<std::string> pending_;
   std::vector<EId> last_touched_;
 };

@@ -279,18 +279,6 @@ bool same_oriented(const Simplex<D>& a, const Simplex<D>& b) {
   return x == y && permutation_parity<D>(a, b) == 0;
 }
 
-// Sorted ids common to every simplex of ss.
-template <int D>
-std::vector<VId> common_vertices(const std::vector<Simplex<D>>& ss) {
-  if (ss.empty()) return {};
-  std::vector<VId> out(ss[0].begin(), ss[0].end());
-  std::sort(out.begin(), out.end());
-  for (const auto& s : ss)
-    out.erase(std::remove_if(out.begin(), out.end(), [&](VId v) { return !holds<D>(s, v); }),
-              out.end());
-  return out;
-}
-
 template <int D>
 std::vector<VId> all_vertices(const std::vector<Simplex<D>>& ss) {
   std::vector<VId> out;
@@ -477,7 +465,7 @@ std::string contraction_problem(const TraceLine<D>& t, const std::vector<VId>& d
   std::vector<Simplex<D>> star;
   for (const auto& s : t.remove)
     if (holds<D>(s, g)) star.push_back(s);
-  const std::vector<VId> in_every_new = common_vertices<D>(t.add);
+  const CommonVertices<D> in_every_new = common_vertices<D>(t.add);
   for (VId k : all_vertices<D>(star)) {
     if (k == g) continue;
     if (!t.add.empty() && !std::binary_search(in_every_new.begin(), in_every_new.end(), k))

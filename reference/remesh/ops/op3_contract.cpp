@@ -147,7 +147,8 @@ Reason Remesher<3>::contraction_allowed(VId keep, VId gone) const {
       // planes (world and material hold the facets in groups of three).
       if (!on_flat_pieces<3>(world) || !on_flat_pieces<3>(material))
         return Reason::boundary_not_flat;
-      const std::vector<VId> creases = crease_neighbours(m_, gone);
+      thread_local std::vector<VId> creases;  // scratch, its room reused
+      crease_neighbours(m_, gone, creases);
       if (creases.size() != 2 || std::find(creases.begin(), creases.end(), keep) == creases.end())
         return Reason::boundary_not_flat;
     }

@@ -159,16 +159,19 @@ bool star_shaped(const Mesh<3>& m, const std::vector<EId>& S, const std::vector<
 // from the deepest point found so far). Empty if S never becomes star-shaped.
 template <>
 typename Remesher<3>::Star Remesher<3>::grow_star(EId t, const std::vector<EId>& taken) const {
+  // Scratch, its room reused from call to call (this runs for every bad tet of every
+  // insertion pass); only a star-shaped result is copied out.
+  thread_local std::vector<EId> S, bigger;
+  thread_local std::vector<RimFace> rim, bigger_rim;
+  thread_local std::vector<std::pair<double, EId>> candidates;
   Star star;
-  std::vector<EId> S = {t};
-  std::vector<RimFace> rim;
+  S.assign(1, t);
   rim_of(m_, S, rim);
   Point<3> centre{}, material{};
   bool shaped = star_shaped(m_, S, rim, cfg_.control_mesh, centre, material);
-  std::vector<RimFace> bigger_rim;
   while (S.size() < kStarSize) {
     // Candidates, nearest face plane to the centre first (eq. 4.1).
-    std::vector<std::pair<double, EId>> candidates;
+    candidates.clear();
     for (const auto& r : rim) {
       if (r.behind == kNone || std::find(taken.begin(), taken.end(), r.behind) != taken.end() ||
           std::find(S.begin(), S.end(), r.behind) != S.end())
@@ -182,12 +185,12 @@ typename Remesher<3>::Star Remesher<3>::grow_star(EId t, const std::vector<EId>&
     std::sort(candidates.begin(), candidates.end());
     bool grown = false;
     for (const auto& [dist, g] : candidates) {
-      std::vector<EId> bigger = S;
+      bigger.assign(S.begin(), S.end());
       bigger.push_back(g);
       rim_of(m_, bigger, bigger_rim);
       Point<3> c, mat;
       if (!star_shaped(m_, bigger, bigger_rim, cfg_.control_mesh, c, mat)) continue;
-      S = std::move(bigger);
+      S.swap(bigger);
       rim.swap(bigger_rim);
       centre = c;
       material = mat;
@@ -206,7 +209,7 @@ typename Remesher<3>::Star Remesher<3>::grow_star(EId t, const std::vector<EId>&
     if (!grown) break;
   }
   if (!shaped) return star;
-  star.tets = S;
+  star.tets.assign(S.begin(), S.end());
   for (EId e : S) star.simplices.push_back(m_.element(e));
   star.centre = centre;
   star.material = material;

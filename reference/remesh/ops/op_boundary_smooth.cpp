@@ -33,26 +33,16 @@ namespace revmesh {
 
 namespace {
 
-// v's boundary facets, as consecutive groups of D vertices.
+// v's boundary facets, as consecutive groups of D vertices, into out.
 template <int D>
-std::vector<VId> boundary_facets(const Mesh<D>& m, VId v) {
-  std::vector<VId> out;
+void boundary_facets(const Mesh<D>& m, VId v, std::vector<VId>& out) {
+  out.clear();
   for (EId e : m.incident(v)) {
     const int lv = m.local_index(e, v);
     for (int i = 0; i <= D; ++i)
       if (i != lv && m.neighbor(e, i) == kNone)
         for (VId w : m.facet(e, i)) out.push_back(w);
   }
-  return out;
-}
-
-// The vertices of v's boundary facets (v included), sorted.
-template <int D>
-std::vector<VId> boundary_patch(const Mesh<D>& m, VId v) {
-  std::vector<VId> out = boundary_facets<D>(m, v);
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
 }
 
 // Whether v's boundary facets, with v at `at` (if given), lie on the flat pieces the
@@ -60,7 +50,8 @@ std::vector<VId> boundary_patch(const Mesh<D>& m, VId v) {
 template <int D>
 bool flat_with(const Mesh<D>& m, const std::vector<VId>& facets, Space sp, const Point<D>* at,
                VId v) {
-  std::vector<const double*> pts;
+  thread_local std::vector<const double*> pts;  // scratch, its room reused
+  pts.clear();
   for (VId w : facets) pts.push_back(w == v && at ? at->data() : m.position(sp, w).data());
   return on_flat_pieces<D>(pts);
 }
@@ -80,8 +71,10 @@ void snap(const Mesh<D>& m, const std::vector<VId>& patch, Space sp, Point<D>& p
 }  // namespace
 
 // (remesher.hpp)
-std::vector<VId> crease_neighbours(const Mesh<3>& m, VId v) {
-  std::vector<std::pair<VId, std::array<VId, 3>>> by_edge;  // (u, facet)
+void crease_neighbours(const Mesh<3>& m, VId v, std::vector<VId>& out) {
+  thread_local std::vector<std::pair<VId, std::array<VId, 3>>> by_edge;  // (u, facet)
+  by_edge.clear();
+  out.clear();
   for (EId e : m.incident(v)) {
     const int lv = m.local_index(e, v);
     for (int i = 0; i < 4; ++i)
@@ -92,7 +85,6 @@ std::vector<VId> crease_neighbours(const Mesh<3>& m, VId v) {
       }
   }
   std::sort(by_edge.begin(), by_edge.end());
-  std::vector<VId> out;
   for (std::size_t a = 0; a + 1 < by_edge.size(); ++a) {
     if (by_edge[a].first != by_edge[a + 1].first) continue;
     const auto& f = by_edge[a].second;
@@ -107,28 +99,36 @@ std::vector<VId> crease_neighbours(const Mesh<3>& m, VId v) {
                                    m.position(sp, f[2]).data(), m.position(sp, other).data()) != 0;
     if (crease) out.push_back(by_edge[a].first);
   }
-  return out;
 }
 
 template <int D>
 typename Remesher<D>::SmoothingPlan Remesher<D>::plan_boundary_smoothing(VId v) const {
   SmoothingPlan plan;
-  const std::vector<VId> facets = boundary_facets<D>(m_, v);
+  // Scratch, its room reused from call to call (this runs for every boundary vertex of a
+  // bad element); nothing below re-enters it.
+  thread_local std::vector<VId> facets, patch;
+  thread_local std::vector<const double*> patch_world, patch_material;
+  thread_local std::vector<Simplex<D>> star;
+  boundary_facets<D>(m_, v, facets);
   // The vertices v moves towards: its boundary neighbours where the boundary around it is
   // one line or plane; in 3D, on a feature edge (two planes), its two neighbours along it.
-  std::vector<VId> patch = boundary_patch<D>(m_, v);
+  // First the vertices of v's boundary facets (v included), sorted.
+  patch.assign(facets.begin(), facets.end());
+  std::sort(patch.begin(), patch.end());
+  patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
   bool one_piece = false;
   {
-    std::vector<const double*> w, mat;
+    patch_world.clear();
+    patch_material.clear();
     for (VId u : patch) {
-      w.push_back(m_.world(u).data());
-      mat.push_back(m_.material(u).data());
+      patch_world.push_back(m_.world(u).data());
+      patch_material.push_back(m_.material(u).data());
     }
-    one_piece = exactly_flat<D>(w) && exactly_flat<D>(mat);
+    one_piece = exactly_flat<D>(patch_world) && exactly_flat<D>(patch_material);
   }
   if (!one_piece) {
     if constexpr (D == 3) {
-      patch = crease_neighbours(m_, v);
+      crease_neighbours(m_, v, patch);
       if (patch.size() != 2) patch.clear();  // a corner: three or more creases
       if (!patch.empty()) patch.push_back(v);
       std::sort(patch.begin(), patch.end());
@@ -153,7 +153,8 @@ typename Remesher<D>::SmoothingPlan Remesher<D>::plan_boundary_smoothing(VId v) 
       ++n;
     }
   for (int k = 0; k < D; ++k) target[k] /= n;
-  std::vector<Simplex<D>> star = star_simplices(v);
+  star.clear();
+  for (EId e : m_.incident(v)) star.push_back(m_.element(e));
   std::sort(star.begin(), star.end());
   plan.reason = Reason::outside_star;
   const Point<D> x = m_.material(v);

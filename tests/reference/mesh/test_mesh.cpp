@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <random>
 
 #include "fixtures.hpp"
 #include "predicates/predicates.hpp"
 #include "reference/io/convert.hpp"
+#include "reference/mesh/footprint.hpp"
 #include "reference/mesh/mesh.hpp"
 
 using namespace revmesh;
@@ -130,33 +132,42 @@ TEST(Journal, NestedTransactions) {
   EXPECT_EQ(m.first_difference(snapshot), "");
 }
 
+namespace {
+// `steps` random primitive mutations of m: removals of elements, moves in either space
+// (to positions that depend on the step, so that a vertex moved twice moves twice), and
+// new vertices that split an element or are removed again (no vertex of m's start dies).
+void random_primitives(Mesh<3>& m, std::mt19937_64& rng, int steps) {
+  for (int step = 0; step < steps; ++step) {
+    const int kind = static_cast<int>(rng() % 4);
+    const EId e = static_cast<EId>(rng() % m.element_slots());
+    const VId v = static_cast<VId>(rng() % m.vertex_slots());
+    if (kind == 0 && m.element_alive(e)) m.remove_element(e);
+    if (kind == 1 && m.vertex_alive(v)) m.set_world(v, {double(step), 0.5, -0.0});
+    if (kind == 2 && m.vertex_alive(v)) m.set_material(v, {1e-300, 2.0, double(step)});
+    if (kind == 3) {
+      const VId w = m.add_vertex({0.1, 0.2, 0.3}, {0.3, 0.2, 0.1});
+      if (m.element_alive(e)) {
+        auto s = m.element(e);
+        m.remove_element(e);
+        for (int i = 0; i < 4; ++i) {
+          auto t = s;
+          t[i] = w;
+          m.add_element(t);
+        }
+      } else {
+        m.remove_vertex(w);
+      }
+    }
+  }
+}
+}  // namespace
+
 TEST(Journal, RandomPrimitiveSequencesUndo) {
   std::mt19937_64 rng(7);
   for (int round = 0; round < 50; ++round) {
     auto m = fixtures::grid3(2, 2, 2);
     const auto snapshot = m;
-    for (int step = 0; step < 40; ++step) {
-      const int kind = static_cast<int>(rng() % 4);
-      const EId e = static_cast<EId>(rng() % m.element_slots());
-      const VId v = static_cast<VId>(rng() % m.vertex_slots());
-      if (kind == 0 && m.element_alive(e)) m.remove_element(e);
-      if (kind == 1 && m.vertex_alive(v)) m.set_world(v, {double(step), 0.5, -0.0});
-      if (kind == 2 && m.vertex_alive(v)) m.set_material(v, {1e-300, 2.0, 3.0});
-      if (kind == 3) {
-        const VId w = m.add_vertex({0.1, 0.2, 0.3}, {0.3, 0.2, 0.1});
-        if (m.element_alive(e)) {
-          auto s = m.element(e);
-          m.remove_element(e);
-          for (int i = 0; i < 4; ++i) {
-            auto t = s;
-            t[i] = w;
-            m.add_element(t);
-          }
-        } else {
-          m.remove_vertex(w);
-        }
-      }
-    }
+    random_primitives(m, rng, 40);
     m.undo_to(0);
     ASSERT_EQ(m.first_difference(snapshot), "") << "round " << round;
   }
@@ -175,4 +186,55 @@ TEST(Journal, AddVertexAtKeepsTheFreeListOrder) {
   EXPECT_THROW(m.add_vertex_at(9, {0, 0}, {0, 0}), std::invalid_argument);
   m.undo_to(0);
   EXPECT_EQ(m.first_difference(snapshot), "");
+}
+
+// footprint_since into a footprint that held another range's: the same as a fresh one, and
+// the positions before are the snapshot's, bit for bit (each vertex's oldest record wins).
+TEST(Footprint, RebuiltIntoUsedRoomMatchesTheSnapshot) {
+  std::mt19937_64 rng(11);
+  Footprint<3> reused;
+  auto bits = [](const Point<3>& a, const Point<3>& b) {
+    return std::memcmp(a.data(), b.data(), sizeof a) == 0;
+  };
+  for (int round = 0; round < 50; ++round) {
+    auto m = fixtures::grid3(2, 2, 2);
+    const auto snapshot = m;
+    const auto mark = m.mark();
+    random_primitives(m, rng, 1 + static_cast<int>(rng() % 40));
+    footprint_since(m, mark, reused);
+    const Footprint<3> fresh = footprint_since(m, mark);
+    EXPECT_EQ(reused.removed, fresh.removed) << "round " << round;
+    EXPECT_EQ(reused.added, fresh.added) << "round " << round;
+    EXPECT_EQ(reused.removed_ids, fresh.removed_ids) << "round " << round;
+    EXPECT_EQ(reused.added_ids, fresh.added_ids) << "round " << round;
+    EXPECT_EQ(reused.new_vertices, fresh.new_vertices) << "round " << round;
+    EXPECT_EQ(reused.removed_vertices, fresh.removed_vertices) << "round " << round;
+    EXPECT_EQ(reused.moved, fresh.moved) << "round " << round;
+    ASSERT_EQ(reused.before.size(), fresh.before.size()) << "round " << round;
+    // The sequence removes only vertices it created: every vertex of the snapshot is
+    // still alive, at its old position before the range, and moved iff its bits changed.
+    std::vector<VId> changed;
+    for (VId v = 0; v < snapshot.vertex_slots(); ++v) {
+      if (!snapshot.vertex_alive(v)) continue;
+      for (Space s : {Space::world, Space::material})
+        EXPECT_TRUE(bits(reused.position_before(m, s, v), snapshot.position(s, v)))
+            << "round " << round << " vertex " << v << " " << space_name(s);
+      if (!bits(m.world(v), snapshot.world(v)) || !bits(m.material(v), snapshot.material(v)))
+        changed.push_back(v);
+    }
+    EXPECT_EQ(reused.moved, changed) << "round " << round;
+  }
+}
+
+TEST(Simplices, CommonVertices) {
+  const std::vector<Simplex<3>> ring = {{4, 1, 7, 2}, {7, 9, 4, 3}, {5, 4, 7, 0}};
+  const auto edge = common_vertices<3>(ring);
+  EXPECT_EQ(std::vector<VId>(edge.begin(), edge.end()), (std::vector<VId>{4, 7}));
+  EXPECT_EQ(edge.size(), 2u);
+  EXPECT_EQ(edge[1], 7);
+  EXPECT_EQ(common_vertices<3>({{4, 1, 7, 2}}).size(), 4u) << "one simplex: all of it, sorted";
+  EXPECT_EQ(common_vertices<3>({{4, 1, 7, 2}})[0], 1);
+  EXPECT_TRUE(common_vertices<3>({}).empty());
+  EXPECT_TRUE(common_vertices<2>({{0, 1, 2}, {3, 4, 5}}).empty());
+  EXPECT_TRUE(edge == common_vertices<3>({{7, 4, 8, 6}, {9, 7, 4, 1}}));
 }
