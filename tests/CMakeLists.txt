@@ -109,6 +109,11 @@ endif()
 add_test(NAME layers COMMAND ${PROJECT_SOURCE_DIR}/tests/reference/layers.sh ${PROJECT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/layers)
 set_tests_properties(layers PROPERTIES LABELS unit TIMEOUT 60)
+# The thesis experiments (docs/experiments-2d.md, docs/experiments-3d.md): each one prints
+# what its docs/figures/NAME.txt says, times apart (every such file; about 25 s in all).
+add_test(NAME docs_figures COMMAND ${PROJECT_SOURCE_DIR}/tests/docs_figures.sh $<TARGET_FILE:revmesh>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_figures)
+set_tests_properties(docs_figures PROPERTIES LABELS unit TIMEOUT 600)
 # The manual (docs/manual/): every chapter's example prints what the chapter says, and every
 # operation figure's trace line still does what its caption says (scripts/draw_operations.py).
 add_test(NAME manual_examples COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_manual.py
