@@ -272,8 +272,10 @@ Reason Remesher<3>::insert_galaxy(const std::vector<EId>& seeds) {
   Reason r = insert_stars(galaxy);
   if (r == Reason::ok || galaxy.size() == 1) return r;
   // Each star alone. One that an earlier one's smoothing or flips have changed is grown
-  // again from its seed.
+  // again from its seed. What every kept star touched is what the galaxy touched
+  // (merge_touched), not only what the last one did.
   Reason any = r;
+  std::vector<EId> touched;
   for (const Star& star : galaxy) {
     bool unchanged = true;
     for (std::size_t k = 0; k < star.tets.size() && unchanged; ++k)
@@ -288,8 +290,12 @@ Reason Remesher<3>::insert_galaxy(const std::vector<EId>& seeds) {
       if (again.tets.empty()) continue;
       one = insert_stars({again});
     }
-    if (one == Reason::ok) any = Reason::ok;
+    if (one == Reason::ok) {
+      any = Reason::ok;
+      touched.insert(touched.end(), last_touched_.begin(), last_touched_.end());
+    }
   }
+  if (any == Reason::ok) last_touched_ = std::move(touched);
   return any;
 }
 

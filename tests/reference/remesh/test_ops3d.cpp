@@ -478,6 +478,17 @@ TEST(Insertion3D, AGalaxyOfTwoStarsIsOneOperationTracedInPieces) {
           }
           EXPECT_TRUE(check_mesh(m, CheckOptions{true, true, true, 5}).ok());
           EXPECT_TRUE(total_measure(m, Space::material) == volume);
+          // What the galaxy touched (for the working set A) holds every tet of every new
+          // vertex, also when its stars were kept one at a time.
+          std::vector<EId> touched = r.last_touched();
+          std::sort(touched.begin(), touched.end());
+          for (VId v = 0; v < m.vertex_slots(); ++v) {
+            if (!m.vertex_alive(v) || (v < snapshot.vertex_slots() && snapshot.vertex_alive(v)))
+              continue;
+            for (EId e : m.incident(v))
+              EXPECT_TRUE(std::binary_search(touched.begin(), touched.end(), e))
+                  << "tet " << e << " of new vertex " << v << " not in last_touched()";
+          }
           for (const auto& c : commits) {
             EXPECT_EQ(c.front(), "insertion");  // a cone first, then smoothings and flips
             if (std::count(c.begin(), c.end(), "insertion") == 2) ++galaxies;
