@@ -126,6 +126,7 @@ py::tuple replay_arrays(const py::array& points, const py::array& cells, const p
   const io::RawMesh raw = raw_of(points, cells, rest);
   ReplayOptions opt;
   opt.reverse = reverse;
+  opt.keep_valid_lines = false;  // the JSON report holds the failure and the notes only
   ReplayFinal final;
   std::string json;
   {

@@ -13,6 +13,7 @@ namespace revmesh {
 int cmd_replay(const ReplayArgs& a) {
   ReplayOptions opt;
   opt.reverse = a.reverse;
+  opt.keep_valid_lines = false;  // the reports print the failure and the notes only
   const ReplayReport rep = replay_files(a.mesh, a.trace, opt);
   if (a.json) {
     std::cout << replay_json(rep, a.mesh, a.trace);

@@ -362,7 +362,7 @@ ViewPage make_view_dim(const io::RawMesh& raw, const std::string& text, const Vi
     page.verdict = trace_name + ":" + std::to_string(f->line) + ": " + f->invariant + " " +
                    f->kind + ": " + f->message;
   else
-    page.verdict = trace_name + ": " + std::to_string(rep.results.size()) + " operations valid";
+    page.verdict = trace_name + ": " + std::to_string(rep.verdicts) + " operations valid";
   return page;
 }
 

@@ -153,6 +153,7 @@ Report check_operation(const PlainMesh& before, const PlainMesh& after) {
 Report replay_trace(const std::string& mesh_path, const std::string& trace_path, bool reverse) {
   ReplayOptions opt;
   opt.reverse = reverse;
+  opt.keep_valid_lines = false;  // the report keeps the findings and the notes only
   const ReplayReport rep = replay_files(mesh_path, trace_path, opt);
   Report r;
   r.dimension = rep.dimension;
@@ -166,7 +167,7 @@ Report replay_trace(const std::string& mesh_path, const std::string& trace_path,
   }
   if (rep.reversed && !rep.restored && r.readable)
     r.findings.push_back({"I5", "not_restored", {}, {}, rep.restore_difference, 0});
-  r.lines = rep.results.size();
+  r.lines = rep.verdicts;
   r.ok = rep.ok();
   return r;
 }

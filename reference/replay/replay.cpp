@@ -725,6 +725,7 @@ ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt,
   auto fail = [&](ReplayLine r) {
     r.ok = false;
     rep.results.push_back(std::move(r));
+    ++rep.verdicts;
     rep.first_failure = rep.results.size() - 1;
     rep.reversed = rep.restored = opt.reverse;
     return rep;
@@ -780,10 +781,12 @@ ReplayReport replay(Mesh<D>& m, std::istream& trace, const ReplayOptions& opt,
   while (pending || next_line()) {
     pending = false;
     rep.results.push_back(replay_line(m, text, rep.lines_read, opt, observe, memo));
+    ++rep.verdicts;
     if (!rep.results.back().ok) {
       rep.first_failure = rep.results.size() - 1;
       break;
     }
+    if (!opt.keep_valid_lines && rep.results.back().kind.empty()) rep.results.pop_back();
     if (!keep_history) m.clear_journal();
   }
   if (opt.reverse) {
@@ -804,6 +807,7 @@ ReplayReport unreadable_file(const std::string& message) {
   r.kind = "unreadable";
   r.message = message;
   rep.results.push_back(r);
+  rep.verdicts = 1;
   rep.first_failure = 0;
   return rep;
 }

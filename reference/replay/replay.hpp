@@ -72,6 +72,10 @@ struct ReplayOptions {
   bool reverse = false;          // undo every line at the end and compare with the start
   std::size_t max_examples = 5;  // violations kept per kind by the checker
   bool check_start = true;       // check the starting mesh (I1, I3) before the first line
+  /// Keep the verdict of every valid line in ReplayReport::results. False: only the lines
+  /// with a note and the failure are kept (ReplayReport::verdicts still counts them all),
+  /// so that a long trace's replay does not hold a verdict of some 300 bytes per line.
+  bool keep_valid_lines = true;
   /// How the start check names elements (CheckOptions::element_name): as the mesh file does.
   std::function<std::string(EId)> start_element_name = {};
 };
@@ -89,6 +93,9 @@ struct ReplayReport {
   /// Trace lines looked at (blank lines included).
   std::size_t lines_read = 0;       // trace lines looked at (blank lines included)
   std::vector<ReplayLine> results;  // one per non-blank line judged, in order
+  /// How many verdicts were reached: results.size() when every valid line is kept
+  /// (ReplayOptions::keep_valid_lines).
+  std::size_t verdicts = 0;
   /// Index into results of the first failing line; absent if every line is valid.
   std::optional<std::size_t> first_failure;
   /// Reverse was requested and performed.
@@ -121,7 +128,8 @@ struct ReplayReport {
   int exit_code() const { return unreadable() || wrong_start ? 2 : ok() ? 0 : 1; }
 };
 /// \var ReplayReport::results
-/// One verdict per non-blank line judged, in order (judging stops at the first failure).
+/// One verdict per non-blank line judged, in order (judging stops at the first failure);
+/// without ReplayOptions::keep_valid_lines, only those with a note and the failure.
 
 /// \var ReplayReport::restored
 /// With reverse: the mesh equals the start bit-for-bit after undoing every line.

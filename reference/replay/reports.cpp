@@ -196,7 +196,7 @@ ReplayText replay_text(const ReplayReport& rep, const std::string& mesh, const s
       if (!f->hint.empty()) out << "  hint: " << f->hint << "\n";
     }
   } else {
-    out << trace << ": " << rep.results.size() << " operations valid";
+    out << trace << ": " << rep.verdicts << " operations valid";
     if (notes) out << " (" << notes << " notes)";
     out << "\n";
   }

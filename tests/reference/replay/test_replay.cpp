@@ -292,6 +292,34 @@ TEST(Replay2D, UnknownOpIsANoteNotAFailure) {
   EXPECT_EQ(r.results[0].kind, "unknown_op");
 }
 
+// Without keep_valid_lines, results holds only the notes and the failure, and verdicts
+// counts every line judged; first_failure still points at the failure in results.
+TEST(Replay2D, WithoutValidLinesOnlyNotesAndTheFailureAreKept) {
+  const std::string note = R"({"op":"my_flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,3]]})"
+                           "\n";
+  const std::string bad = R"({"op":"flip","remove":[[9,9,9]],"add":[]})"
+                          "\n";
+  for (const bool keep : {true, false}) {
+    ReplayOptions opt;
+    opt.keep_valid_lines = keep;
+    Mesh<2> m = two_squares();
+    std::istringstream in(std::string(kFlipSequence) + note + bad);
+    const ReplayReport r = replay(m, in, opt);
+    EXPECT_EQ(r.verdicts, 5u) << "three flips, the note, the failure";
+    ASSERT_TRUE(r.failure());
+    EXPECT_EQ(r.failure()->line, 5u);
+    EXPECT_FALSE(r.ok());
+    if (keep) {
+      EXPECT_EQ(r.results.size(), 5u);
+    } else {
+      ASSERT_EQ(r.results.size(), 2u);
+      EXPECT_EQ(r.results[0].kind, "unknown_op");
+      EXPECT_EQ(r.results[0].line, 4u);
+      EXPECT_EQ(*r.first_failure, 1u);
+    }
+  }
+}
+
 TEST(Replay2D, UnreadableLinesNameTheLine) {
   const std::vector<std::string> bad = {
       R"({"op":"flip","remove":[[0,1,4],[0,4,3]],"add":[[0,1,3],[1,4,3]])",     // truncated
