@@ -314,14 +314,15 @@ void write_mesh(const std::string& path, const RawMesh& mesh, const WriteOptions
   if (ext != "vtu" && ext != "msh" && ext != "mesh")
     detail::fail_file(path, "unknown extension for writing (expected .vtu, .msh or .mesh)");
   detail::check_for_write(path, mesh);
-  if (ext == "vtu") {  // streamed: the file never exists whole in memory
-    detail::AtomicFile f(path);
+  // Streamed: the file never exists whole in memory.
+  detail::AtomicFile f(path);
+  if (ext == "vtu")
     detail::write_vtu(mesh, opt.vtu, f);
-    f.commit();
-    return;
-  }
-  write_file_atomic(path,
-                    ext == "msh" ? detail::write_msh(mesh, opt.msh) : detail::write_medit(mesh));
+  else if (ext == "msh")
+    detail::write_msh(mesh, opt.msh, f);
+  else
+    detail::write_medit(mesh, f);
+  f.commit();
 }
 
 std::string cell_name(const RawMesh& raw, std::size_t c) {

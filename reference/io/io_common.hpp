@@ -149,7 +149,7 @@ class AtomicFile : public TextSink {
   std::uint64_t written_ = 0;  // bytes in the file
 };
 
-// Format back ends: parse a whole-file buffer / produce the whole file content.
+// Format back ends: parse a whole-file buffer / produce the file content into a sink.
 // read_vtu parses buf in place (pugixml writes string terminators into it).
 RawMesh read_vtu(const std::string& file, std::string& buf);
 RawMesh read_msh(const std::string& file, const std::string& buf);
@@ -158,7 +158,7 @@ RawMesh read_tetgen(const std::string& node_file, const std::string& ele_file);
 RawMesh read_vtk(const std::string& file, const std::string& buf);
 std::string write_vtu(const RawMesh& m, VtuEncoding enc);
 void write_vtu(const RawMesh& m, VtuEncoding enc, TextSink& out);  // streamed
-std::string write_msh(const RawMesh& m, MshVersion v);
-std::string write_medit(const RawMesh& m);
+void write_msh(const RawMesh& m, MshVersion v, TextSink& out);     // streamed
+void write_medit(const RawMesh& m, TextSink& out);                 // streamed
 
 }  // namespace revmesh::io::detail

@@ -1,6 +1,7 @@
 // Medit .mesh files (ASCII): MeshVersionFormatted, Dimension, Vertices, Triangles,
 // Tetrahedra, End. Keywords are case-insensitive, '#' starts a comment, other element
 // kinds are skipped.
+#include <algorithm>
 #include <limits>
 
 #include "reference/io/io_common.hpp"
@@ -115,11 +116,12 @@ RawMesh read_medit(const std::string& file, const std::string& buf) {
   return finish_mesh(file, std::move(xyz), {}, std::move(tris), std::move(tets), std::move(names));
 }
 
-std::string write_medit(const RawMesh& m) {
+// Streamed into `out`: a file sink writes each chunk out as it fills.
+void write_medit(const RawMesh& m, TextSink& out) {
   const std::size_t nv = m.num_vertices(), nc = m.num_cells();
   const int d = m.dim, k = m.dim + 1;
-  std::string s;
-  s.reserve(64 + nv * 70 + nc * 40);
+  std::string& s = out.buf;
+  s.reserve(std::min<std::size_t>(64 + nv * 70 + nc * 40, 2 * TextSink::kChunk));
   s += "MeshVersionFormatted 2\n\nDimension ";
   append_int(s, d);
   s += "\n\nVertices\n";
@@ -131,6 +133,7 @@ std::string write_medit(const RawMesh& m) {
       s += ' ';
     }
     s += "0\n";
+    out.maybe_drain();
   }
   s += d == 3 ? "\nTetrahedra\n" : "\nTriangles\n";
   append_int(s, static_cast<std::int64_t>(nc));
@@ -141,9 +144,9 @@ std::string write_medit(const RawMesh& m) {
       s += ' ';
     }
     s += "1\n";
+    out.maybe_drain();
   }
   s += "\nEnd\n";
-  return s;
 }
 
 }  // namespace revmesh::io::detail

@@ -753,11 +753,12 @@ RawMesh read_msh(const std::string& file, const std::string& buf) {
   return MshReader(file, buf).read();
 }
 
-std::string write_msh(const RawMesh& m, MshVersion v) {
+// Streamed into `out`: a file sink writes each chunk out as it fills.
+void write_msh(const RawMesh& m, MshVersion v, TextSink& out) {
   const std::size_t nv = m.num_vertices(), nc = m.num_cells();
   const int d = m.dim, k = m.dim + 1, type = m.dim == 3 ? 4 : 2;
-  std::string s;
-  s.reserve(64 + nv * 80 + nc * 40);
+  std::string& s = out.buf;
+  s.reserve(std::min<std::size_t>(64 + nv * 80 + nc * 40, 2 * TextSink::kChunk));
   if (v == MshVersion::v22) {
     s += "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n";
     append_int(s, static_cast<std::int64_t>(nv));
@@ -767,6 +768,7 @@ std::string write_msh(const RawMesh& m, MshVersion v) {
       s += ' ';
       append_xyz(s, m, m.world, i);
       s += '\n';
+      out.maybe_drain();
     }
     s += "$EndNodes\n$Elements\n";
     append_int(s, static_cast<std::int64_t>(nc));
@@ -779,6 +781,7 @@ std::string write_msh(const RawMesh& m, MshVersion v) {
         append_int(s, m.cells[k * c + j] + 1);
       }
       s += '\n';
+      out.maybe_drain();
     }
     s += "$EndElements\n";
   } else {
@@ -811,10 +814,12 @@ std::string write_msh(const RawMesh& m, MshVersion v) {
       for (std::size_t i = 0; i < nv; ++i) {
         append_int(s, static_cast<std::int64_t>(i + 1));
         s += '\n';
+        out.maybe_drain();
       }
       for (std::size_t i = 0; i < nv; ++i) {
         append_xyz(s, m, m.world, i);
         s += '\n';
+        out.maybe_drain();
       }
     }
     s += "$EndNodes\n$Elements\n";
@@ -830,6 +835,7 @@ std::string write_msh(const RawMesh& m, MshVersion v) {
           append_int(s, m.cells[k * c + j] + 1);
         }
         s += '\n';
+        out.maybe_drain();
       }
     }
     s += "$EndElements\n";
@@ -843,6 +849,7 @@ std::string write_msh(const RawMesh& m, MshVersion v) {
       s += ' ';
       append_xyz(s, m, m.material, i);
       s += '\n';
+      out.maybe_drain();
     }
     s += "$EndNodeData\n";
   }
@@ -860,12 +867,12 @@ std::string write_msh(const RawMesh& m, MshVersion v) {
         append_double(s, f.values[i * f.components + c]);
       }
       s += '\n';
+      out.maybe_drain();
     }
     s += std::string("$End") + section + "\n";
   };
   for (const RawMesh::Field& f : m.point_fields) view(f, "NodeData", nv);
   for (const RawMesh::Field& f : m.cell_fields) view(f, "ElementData", nc);
-  return s;
 }
 
 }  // namespace revmesh::io::detail

@@ -967,6 +967,35 @@ TEST(Write, StreamedVtuReadsBackBitForBit) {
   EXPECT_EQ(dir.entries(), before + 1);  // the directory, no temporary file
 }
 
+// .msh and .mesh files are streamed the same way: a mesh of several chunks reads back bit
+// for bit (the .mesh file holds world positions only), and nothing is left behind by a
+// write that fails after streaming.
+TEST(Write, StreamedMshAndMeditReadBackBitForBit) {
+  TmpDir dir;
+  revmesh::BoxOptions o;
+  o.h = 0.05;
+  RawMesh m = revmesh::generate_box(o);
+  m.material = m.world;
+  for (std::size_t i = 0; i < m.material.size(); ++i) m.material[i] += 1e-3 * std::sin(double(i));
+  ASSERT_GT(m.cells.size() * 4, 2 * detail::TextSink::kChunk);
+  for (const std::string name : {"big22.msh", "big41.msh", "big.mesh"}) {
+    WriteOptions w;
+    w.msh = name == "big22.msh" ? MshVersion::v22 : MshVersion::v41;
+    write_mesh(dir.file(name), m, w);
+    const RawMesh r = read_mesh(dir.file(name));
+    ASSERT_EQ(r.cells, m.cells) << name;
+    ASSERT_EQ(r.world.size(), m.world.size()) << name;
+    EXPECT_EQ(std::memcmp(r.world.data(), m.world.data(), 8 * m.world.size()), 0) << name;
+    if (name == "big.mesh") continue;
+    ASSERT_EQ(r.material.size(), m.material.size()) << name;
+    EXPECT_EQ(std::memcmp(r.material.data(), m.material.data(), 8 * m.material.size()), 0) << name;
+  }
+  const std::size_t before = dir.entries();
+  fs::create_directory(dir.file("isdir.msh"));
+  EXPECT_THROW(write_mesh(dir.file("isdir.msh"), m), IoError);
+  EXPECT_EQ(dir.entries(), before + 1);  // the directory, no temporary file
+}
+
 // A file that grows as it is written (a run's trace): truncate() drops a tail whether it
 // is still in the buffer or already in the file, and writing goes on from there; nothing
 // is under the path until commit(), and nothing at all if the file is dropped.
