@@ -156,7 +156,6 @@ RawMesh read_msh(const std::string& file, const std::string& buf);
 RawMesh read_medit(const std::string& file, const std::string& buf);
 RawMesh read_tetgen(const std::string& node_file, const std::string& ele_file);
 RawMesh read_vtk(const std::string& file, const std::string& buf);
-std::string write_vtu(const RawMesh& m, VtuEncoding enc);
 void write_vtu(const RawMesh& m, VtuEncoding enc, TextSink& out);  // streamed
 void write_msh(const RawMesh& m, MshVersion v, TextSink& out);     // streamed
 void write_medit(const RawMesh& m, TextSink& out);                 // streamed

@@ -1037,10 +1037,4 @@ void write_vtu(const RawMesh& m, VtuEncoding enc, TextSink& out) {
   s += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
 }
 
-std::string write_vtu(const RawMesh& m, VtuEncoding enc) {
-  TextSink memory;
-  write_vtu(m, enc, memory);
-  return std::move(memory.buf);
-}
-
 }  // namespace revmesh::io::detail
