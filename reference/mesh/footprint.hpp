@@ -16,6 +16,16 @@
 
 namespace revmesh {
 
+namespace detail {
+/// The entry of v in a flat map sorted by vertex (Footprint::before), or its end if absent.
+template <class Entries>
+auto entry_of(Entries& entries, VId v) {
+  auto it = std::lower_bound(entries.begin(), entries.end(), v,
+                             [](const auto& entry, VId id) { return entry.first < id; });
+  return it != entries.end() && it->first == v ? it : entries.end();
+}
+}  // namespace detail
+
 /// What a journal range did to a mesh, as plain data (see the file comment). Built by
 /// footprint_since(); read by check_operation(), trace_line() and replay.
 template <int D>
@@ -60,9 +70,8 @@ struct Footprint {
   /// Position of v in space s before the range (v must have existed then): from `before`,
   /// else its position in m now.
   const Point<D>& position_before(const Mesh<D>& m, Space s, VId v) const {
-    auto it = std::lower_bound(before.begin(), before.end(), v,
-                               [](const auto& entry, VId id) { return entry.first < id; });
-    if (it == before.end() || it->first != v) return m.position(s, v);
+    const auto it = detail::entry_of(before, v);
+    if (it == before.end()) return m.position(s, v);
     return s == Space::world ? it->second.world : it->second.material;
   }
 };
@@ -99,9 +108,7 @@ void footprint_since(const Mesh<D>& m, std::size_t begin, Footprint<D>& fp) {
   for (auto& [v, st] : fp.before) st = {m.world(v), m.material(v)};
   // Walked backwards, the oldest record of a vertex is the last one applied.
   auto state_of = [&](VId v) -> typename Footprint<D>::VertexState& {
-    return std::lower_bound(fp.before.begin(), fp.before.end(), v,
-                            [](const auto& entry, VId id) { return entry.first < id; })
-        ->second;
+    return detail::entry_of(fp.before, v)->second;  // every such vertex has its entry
   };
   for (std::size_t k = j.size(); k-- > begin;) {
     const Record& r = j[k];

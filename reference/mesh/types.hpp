@@ -66,7 +66,7 @@ Facet<D> facet_of(const Simplex<D>& s, int i) {
 /// (the checker and replay ask this of every operation they judge).
 template <int D>
 struct CommonVertices {
-  std::array<VId, D + 1> ids{};                    ///< the first count() are the common vertices
+  std::array<VId, D + 1> ids{};                    ///< the first `count` are the common vertices
   std::size_t count = 0;                           ///< how many there are
   const VId* begin() const { return ids.data(); }  ///< The first.
   const VId* end() const { return ids.data() + count; }   ///< Past the last.

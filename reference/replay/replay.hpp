@@ -92,7 +92,7 @@ struct ReplayReport {
   int dimension = 0;
   /// Trace lines looked at (blank lines included).
   std::size_t lines_read = 0;       // trace lines looked at (blank lines included)
-  std::vector<ReplayLine> results;  // one per non-blank line judged, in order
+  std::vector<ReplayLine> results;  // the verdicts kept, in order (see below)
   /// How many verdicts were reached: results.size() when every valid line is kept
   /// (ReplayOptions::keep_valid_lines).
   std::size_t verdicts = 0;
