@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "predicates/predicates.hpp"
 
@@ -16,10 +19,24 @@ int cells_along(double size, double h) {
   if (n > 1e6) throw std::invalid_argument("too many cells: size / h exceeds 1e6");
   return std::max(1, static_cast<int>(n));
 }
+
+// The largest mesh a Mesh<D> holds: vertex and element ids are 32-bit ints, and the
+// incidence lists keep D + 1 ids per element in one pool of at most 2^32 - 1
+// (reference/mesh/incidence.hpp). Checked before anything is built: beyond it the
+// vertex numbering below would overflow.
+void check_size(int dim, std::int64_t vertices, std::int64_t elements) {
+  const std::int64_t max_elements =
+      std::min<std::int64_t>(std::numeric_limits<std::int32_t>::max(), 0xffffffffLL / (dim + 1));
+  if (vertices > std::numeric_limits<std::int32_t>::max() || elements > max_elements)
+    throw std::invalid_argument("too many cells: " + std::to_string(elements) +
+                                (dim == 2 ? " triangles" : " tetrahedra") + " (at most " +
+                                std::to_string(max_elements) + "); use a larger h");
+}
 }  // namespace
 
 io::RawMesh generate_rect(const RectOptions& o) {
   const int nx = cells_along(o.size[0], o.h), ny = cells_along(o.size[1], o.h);
+  check_size(2, std::int64_t{nx + 1} * (ny + 1), std::int64_t{2} * nx * ny);
   io::RawMesh raw;
   raw.dim = 2;
   for (int j = 0; j <= ny; ++j)
@@ -42,6 +59,8 @@ io::RawMesh generate_rect(const RectOptions& o) {
 io::RawMesh generate_box(const BoxOptions& o) {
   const int n[3] = {cells_along(o.size[0], o.h), cells_along(o.size[1], o.h),
                     cells_along(o.size[2], o.h)};
+  check_size(3, std::int64_t{n[0] + 1} * (n[1] + 1) * (n[2] + 1),
+             std::int64_t{6} * n[0] * n[1] * n[2]);
   io::RawMesh raw;
   raw.dim = 3;
   for (int k = 0; k <= n[2]; ++k)

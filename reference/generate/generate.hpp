@@ -28,8 +28,9 @@ struct BoxOptions {
 };
 
 /// The rectangle as triangles, positively oriented and valid, material = world. Throws
-/// std::invalid_argument if a size or h is not positive and finite, or if size / h
-/// exceeds 1e6.
+/// std::invalid_argument if a size or h is not positive and finite, if size / h exceeds
+/// 1e6, or if the mesh would be larger than a Mesh holds (its ids are 32-bit: 2^31 - 1
+/// vertices, and 1,431,655,765 triangles or 1,073,741,823 tetrahedra).
 io::RawMesh generate_rect(const RectOptions& o);
 /// The cuboid as Kuhn tetrahedra, positively oriented and valid, material = world. Throws
 /// as generate_rect does.

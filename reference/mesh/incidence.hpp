@@ -22,6 +22,7 @@
 #include <cstring>
 #include <new>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "reference/mesh/types.hpp"
@@ -30,7 +31,8 @@ namespace revmesh {
 
 /// The sorted incidence lists of a mesh's vertex slots, in one pool. See the file comment.
 /// Every span it hands out is valid until the next insert(), erase(), release() or
-/// copy: any of them may move the pool.
+/// copy: any of them may move the pool. The pool holds at most 2^32 - 1 ids (its offsets
+/// are 32-bit; about a billion tets): more throws std::length_error.
 class Incidence {
  public:
   Incidence() = default;  ///< No vertex slots.
@@ -79,13 +81,15 @@ class Incidence {
   /// was there before is dropped. Fill them with append() in increasing element order.
   void build(const std::vector<std::int32_t>& count) {
     free_pool();
+    std::size_t total = 0;
+    for (std::int32_t c : count) total += static_cast<std::size_t>(c);
+    reserve(total);  // first: it refuses a pool too large for the 32-bit offsets
     lists_.resize(count.size());
     std::size_t at = 0;
     for (std::size_t v = 0; v < count.size(); ++v) {
       lists_[v] = {static_cast<std::uint32_t>(at), 0, static_cast<std::uint32_t>(count[v])};
       at += static_cast<std::size_t>(count[v]);
     }
-    reserve(at);
     used_ = at;
   }
   /// Appends e to v's list, which build() gave room for; e must exceed every id in it.
@@ -149,6 +153,8 @@ class Incidence {
   }
 
  private:
+  // The pool's largest size in ids: every offset and every list's end fit in 32 bits.
+  static constexpr std::size_t kMaxPool = 0xffffffffu;
   struct List {
     std::uint32_t offset = 0;  // where its room starts in the pool
     std::uint32_t size = 0;    // ids in it
@@ -180,6 +186,10 @@ class Incidence {
   // and the new room is not resident until written.
   void reserve(std::size_t n) {
     if (n <= capacity_) return;
+    // The lists' offsets are 32-bit (12 bytes per vertex, not 24): a pool beyond them
+    // would wrap around silently. About a billion tets; refused before anything changes.
+    if (n > kMaxPool)
+      throw std::length_error("mesh too large: more than 2^32 - 1 vertex-element incidences");
     const std::size_t cap = std::max(n, capacity_ + capacity_ / 2 + 64);
     void* p = std::realloc(pool_, cap * sizeof(EId));
     if (p == nullptr) throw std::bad_alloc();

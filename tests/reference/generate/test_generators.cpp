@@ -5,6 +5,7 @@
 #include <rapidcheck/gtest.h>
 
 #include "invariants/checker.hpp"
+#include "reference/generate/generate.hpp"
 #include "reference/io/convert.hpp"
 #include "revmesh/rapidcheck.hpp"
 
@@ -61,4 +62,26 @@ TEST(Generators, SameSpecSameMesh) {
   s.seed = 5;
   EXPECT_NE(a.world, gen::generate_mesh(s).world);
   EXPECT_THROW(gen::generate_mesh({"torus", 2}), std::invalid_argument);
+}
+
+// `revmesh generate`'s bars and rectangles: a mesh too large for a Mesh's 32-bit ids is
+// refused before anything is built (the vertex numbering would overflow), with the count
+// in the message; the largest sizes below the limits are not refused by that rule.
+TEST(Generators, StructuredMeshTooLargeForTheIdsIsRefused) {
+  BoxOptions box;
+  box.h = 0.001;  // 1,000 x 1,000 x 3,000 cells: 18 billion tets
+  try {
+    generate_box(box);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("18000000000 tetrahedra"), std::string::npos) << e.what();
+  }
+  RectOptions rect;
+  rect.size = {1.0, 1.0};
+  rect.h = 1.0 / 30000;  // 1.8 billion triangles
+  EXPECT_THROW(generate_rect(rect), std::invalid_argument);
+  // One well inside the limits is built.
+  box.size = {1.0, 1.0, 1.0};
+  box.h = 1.0 / 32;
+  EXPECT_EQ(generate_box(box).num_cells(), 6u * 32 * 32 * 32);
 }

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 #include "reference/mesh/incidence.hpp"
@@ -102,4 +104,17 @@ TEST(Incidence, CompactionKeepsThePoolNearItsLists) {
   EXPECT_LE(inc.pool_garbage(), std::max<std::size_t>(1023, inc.pool_used() / 8));
   // (Each list's own room is at most an eighth, or 4 ids, above what it holds.)
   EXPECT_LE(inc.pool_used(), held + held / 4 + 4 * n + 1024);
+}
+
+// The lists' offsets are 32-bit: a pool of 2^32 ids or more (a mesh of about a billion
+// tets) is refused with an error before anything is allocated, where the offsets would
+// otherwise wrap around and lists would overlap. The refused Incidence has no slots.
+TEST(Incidence, RefusesAPoolBeyondItsOffsets) {
+  constexpr std::int32_t kBig = std::numeric_limits<std::int32_t>::max();
+  Incidence inc;
+  inc.build({1, 2});
+  EXPECT_THROW(inc.build({kBig, kBig, 2}), std::length_error);  // 2^32 ids
+  EXPECT_EQ(inc.size(), 0u);
+  inc.build({3});  // usable again
+  EXPECT_EQ(inc.size(), 1u);
 }
