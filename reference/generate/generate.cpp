@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "predicates/predicates.hpp"
+#include "reference/mesh/types.hpp"
 
 namespace revmesh {
 
@@ -20,17 +20,11 @@ int cells_along(double size, double h) {
   return std::max(1, static_cast<int>(n));
 }
 
-// The largest mesh a Mesh<D> holds: vertex and element ids are 32-bit ints, and the
-// incidence lists keep D + 1 ids per element in one pool of at most 2^32 - 1
-// (reference/mesh/incidence.hpp). Checked before anything is built: beyond it the
+// A mesh larger than a Mesh holds is refused before anything is built: beyond it the
 // vertex numbering below would overflow.
 void check_size(int dim, std::int64_t vertices, std::int64_t elements) {
-  const std::int64_t max_elements =
-      std::min<std::int64_t>(std::numeric_limits<std::int32_t>::max(), 0xffffffffLL / (dim + 1));
-  if (vertices > std::numeric_limits<std::int32_t>::max() || elements > max_elements)
-    throw std::invalid_argument("too many cells: " + std::to_string(elements) +
-                                (dim == 2 ? " triangles" : " tetrahedra") + " (at most " +
-                                std::to_string(max_elements) + "); use a larger h");
+  const std::string why = mesh_size_error(dim, vertices, elements);
+  if (!why.empty()) throw std::invalid_argument(why + "; use a larger h");
 }
 }  // namespace
 

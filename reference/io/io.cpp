@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "reference/io/io_common.hpp"
+#include "reference/mesh/types.hpp"
 
 namespace revmesh::io {
 
@@ -293,20 +294,30 @@ std::string extension_of(const std::string& path) {
 
 }  // namespace
 
+namespace {
+// The mesh read, if a Mesh can hold it (its ids are 32-bit); else a one-line error.
+RawMesh holdable(const std::string& path, RawMesh raw) {
+  const std::string why = mesh_size_error(raw.dim, static_cast<std::int64_t>(raw.num_vertices()),
+                                          static_cast<std::int64_t>(raw.num_cells()));
+  if (!why.empty()) detail::fail_file(path, why);
+  return raw;
+}
+}  // namespace
+
 RawMesh read_mesh(const std::string& path) {
   std::string ext = extension_of(path);
   if (ext == "node" || ext == "ele") {
     std::string stem = path.substr(0, path.size() - ext.size());
-    return detail::read_tetgen(stem + "node", stem + "ele");
+    return holdable(path, detail::read_tetgen(stem + "node", stem + "ele"));
   }
   if (ext != "vtu" && ext != "vtk" && ext != "msh" && ext != "mesh")
     detail::fail_file(path, "unknown extension (expected .vtu, .vtk, .msh, .mesh, .node or .ele)");
   std::string buf = detail::read_whole_file(path);
   if (buf.empty()) detail::fail_line(path, 1, "empty file");
-  if (ext == "vtu") return detail::read_vtu(path, buf);
-  if (ext == "vtk") return detail::read_vtk(path, buf);
-  if (ext == "msh") return detail::read_msh(path, buf);
-  return detail::read_medit(path, buf);
+  return holdable(path, ext == "vtu"   ? detail::read_vtu(path, buf)
+                        : ext == "vtk" ? detail::read_vtk(path, buf)
+                        : ext == "msh" ? detail::read_msh(path, buf)
+                                       : detail::read_medit(path, buf));
 }
 
 void write_mesh(const std::string& path, const RawMesh& mesh, const WriteOptions& opt) {

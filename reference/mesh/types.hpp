@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 /// revmesh: a two-space simplicial mesh with a journal (reference/mesh/), the exact
@@ -19,6 +20,26 @@ using VId = std::int32_t;
 using EId = std::int32_t;
 /// "No vertex / no element": a missing neighbour, a free slot, an unused entry.
 inline constexpr std::int32_t kNone = -1;
+
+/// The largest mesh a Mesh holds. Its vertex and element ids are 32-bit ints, and its
+/// incidence lists keep D + 1 ids per element in one pool of at most 2^32 - 1 ids
+/// (reference/mesh/incidence.hpp): 1,431,655,765 triangles or 1,073,741,823 tetrahedra.
+inline constexpr std::int64_t kMaxVertices = INT32_MAX;
+inline constexpr std::int64_t max_elements(int dim) {
+  return std::min<std::int64_t>(INT32_MAX, std::int64_t{0xffffffff} / (dim + 1));
+}
+/// Why a mesh of dimension dim (2 or 3) with this many vertices and elements does not fit
+/// in a Mesh, in one line; "" if it fits.
+inline std::string mesh_size_error(int dim, std::int64_t vertices, std::int64_t elements) {
+  const char* what = dim == 2 ? " triangles" : " tetrahedra";
+  if (elements > max_elements(dim))
+    return "too many cells: " + std::to_string(elements) + what + " (a mesh holds at most " +
+           std::to_string(max_elements(dim)) + ")";
+  if (vertices > kMaxVertices)
+    return "too many vertices: " + std::to_string(vertices) + " (a mesh holds at most " +
+           std::to_string(kMaxVertices) + ")";
+  return "";
+}
 
 /// A position in R^D (D = 2 or 3), in one space.
 template <int D>

@@ -74,7 +74,9 @@ TEST(Generators, StructuredMeshTooLargeForTheIdsIsRefused) {
     generate_box(box);
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("18000000000 tetrahedra"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()),
+              "too many cells: 18000000000 tetrahedra (a mesh holds at most 1073741823); use a "
+              "larger h");
   }
   RectOptions rect;
   rect.size = {1.0, 1.0};

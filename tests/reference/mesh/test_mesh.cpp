@@ -238,3 +238,18 @@ TEST(Simplices, CommonVertices) {
   EXPECT_TRUE(common_vertices<2>({{0, 1, 2}, {3, 4, 5}}).empty());
   EXPECT_TRUE(edge == common_vertices<3>({{7, 4, 8, 6}, {9, 7, 4, 1}}));
 }
+
+// The largest mesh a Mesh holds: 32-bit ids, and D + 1 incidences per element in a pool of
+// at most 2^32 - 1 (Incidence refuses more). One past each limit is refused, in one line.
+TEST(MeshSize, LimitsFollowTheIds) {
+  for (int dim : {2, 3}) {
+    EXPECT_LE((dim + 1) * max_elements(dim), std::int64_t{0xffffffff});
+    EXPECT_GT((dim + 1) * (max_elements(dim) + 1), std::int64_t{0xffffffff});
+    EXPECT_EQ(mesh_size_error(dim, kMaxVertices, max_elements(dim)), "");
+    EXPECT_NE(mesh_size_error(dim, kMaxVertices + 1, 1), "");
+  }
+  EXPECT_EQ(mesh_size_error(3, 10, std::int64_t{1} << 30),
+            "too many cells: 1073741824 tetrahedra (a mesh holds at most 1073741823)");
+  EXPECT_EQ(mesh_size_error(2, std::int64_t{1} << 31, 10),
+            "too many vertices: 2147483648 (a mesh holds at most 2147483647)");
+}
