@@ -414,6 +414,11 @@ ViewPage make_view(const io::RawMesh& mesh, std::istream& trace, const ViewArgs&
 }
 
 int cmd_view(const ViewArgs& a) {
+  // (The page's data is JSON, which has no NaN or infinity.)
+  if (a.threshold && !std::isfinite(*a.threshold)) {
+    print_error("--threshold must be finite");
+    return kExitUsage;
+  }
   io::RawMesh raw;
   try {
     raw = io::read_mesh(a.mesh);

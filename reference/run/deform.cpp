@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "predicates/predicates.hpp"
 #include "reference/mesh/barycentric.hpp"
@@ -67,6 +68,28 @@ Deformation<D>::Deformation(const std::string& kind, double amount, const Mesh<D
   } else {
     throw std::invalid_argument("unknown deformation '" + kind +
                                 "' (stretch, compress, twist, bend, keyframes:FILE)");
+  }
+  if (frames_.empty()) refuse_non_finite(rest);
+}
+
+// A built-in deformation at its full amount must keep every vertex at finite
+// coordinates: a stretch by 1e-20 rounds its factor to 0 and narrows the middle by
+// 1 / sqrt(0); a twist by 1e308 degrees overflows its angle. Over a run the amount grows
+// from none to the full one, and every built-in moves a point no further than at t = 1
+// (a point of the material box, where remeshing keeps its vertices), so t = 1 is the
+// case to check.
+template <int D>
+void Deformation<D>::refuse_non_finite(const Mesh<D>& rest) const {
+  for (VId v = 0; v < rest.vertex_slots(); ++v) {
+    if (!rest.vertex_alive(v)) continue;
+    const Point<D> y = (*this)(rest.material(v), 1.0);
+    for (int k = 0; k < D; ++k)
+      if (!std::isfinite(y[k])) {
+        std::ostringstream why;
+        why << "--amount " << amount_ << ": " << kind_ << " moves vertex " << v
+            << " to a non-finite position";
+        throw std::invalid_argument(why.str());
+      }
   }
 }
 

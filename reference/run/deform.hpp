@@ -49,7 +49,8 @@ class Deformation {
   /// kind: stretch | compress | twist | bend | keyframes:FILE; `amount` is the factor
   /// (stretch, compress) or the angle in degrees (twist, bend); `rest` gives the box (and,
   /// for keyframes, the input vertices). Throws std::invalid_argument with a one-line
-  /// message on a bad kind, amount or keyframe file (twist in 2D included).
+  /// message on a bad kind, amount or keyframe file (twist in 2D included), and on an
+  /// amount that takes a vertex of rest to a non-finite position.
   Deformation(const std::string& kind, double amount, const Mesh<D>& rest);
   /// phi(X, t): the world position of material point X at time t.
   Point<D> operator()(const Point<D>& X, double t) const;
@@ -65,6 +66,9 @@ class Deformation {
     double w;
   };
   FrameTime frame_time(double t) const;
+  // Throws std::invalid_argument if the full amount takes a vertex of rest to a
+  // non-finite position.
+  void refuse_non_finite(const Mesh<D>& rest) const;
   Point<D> keyframe_position(const Point<D>& X, double t) const;
   std::string kind_;
   double amount_;

@@ -771,11 +771,14 @@ io::RawMesh run_input_mesh(const std::string& mesh) {
 }
 
 namespace {
-// The options a run takes when they are not given, which depend on the dimension.
+// The options a run takes when they are not given, which depend on the dimension; throws
+// std::invalid_argument on a threshold that is not finite.
 RunOptions with_defaults(RunOptions o, int D) {
   if (o.deform.empty()) o.deform = D == 2 ? "stretch" : "twist";
   if (o.metric.empty()) o.metric = D == 2 ? "quality" : "dirichlet";
   if (!o.threshold) o.threshold = o.metric == "dirichlet" ? 45.0 : 0.5;
+  // (NaN would make every element bad at every step, and the run never settle.)
+  if (!std::isfinite(*o.threshold)) throw std::invalid_argument("--threshold must be finite");
   if (!o.amount) {
     o.amount = o.deform == "stretch"    ? 1.5
                : o.deform == "compress" ? 0.66

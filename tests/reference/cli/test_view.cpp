@@ -246,6 +246,13 @@ TEST(ViewCli, WritesAPageOrNothing) {
   EXPECT_NE(text.find("cannot write"), std::string::npos) << text;
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
   EXPECT_EQ(revmesh_cli("view --mesh " + (dir / "m.vtu").string(), text), 2);  // no --trace
+  // A threshold that JSON cannot hold (the page would not load): one line, exit 2, no file.
+  EXPECT_EQ(revmesh_cli(mesh + " --trace " + (dir / "t.jsonl").string() + " --threshold nan -o " +
+                            (dir / "c.html").string(),
+                        text),
+            2);
+  EXPECT_EQ(text, "revmesh: error: --threshold must be finite\n");
+  EXPECT_FALSE(fs::exists(dir / "c.html"));
 }
 
 TEST(ViewCli, RunWritesTheViewOfItsOwnTrace) {

@@ -13,6 +13,7 @@
 #include "reference/io/io.hpp"
 #include "reference/remesh/remesher.hpp"
 #include "reference/replay/replay.hpp"
+#include "reference/run/deform.hpp"
 #include "reference/run/run.hpp"
 
 using namespace revmesh;
@@ -355,6 +356,9 @@ TEST(RunEndToEnd, BadUsageIsExitTwoWithoutOutput) {
   o.amount = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(cmd_run(o), 2);
   o.amount.reset();
+  o.threshold = std::numeric_limits<double>::quiet_NaN();  // every element bad, forever
+  EXPECT_EQ(cmd_run(o), 2);
+  o.threshold.reset();
   o.deform = "wobble";
   EXPECT_EQ(cmd_run(o), 2);
   o.deform = "stretch";
@@ -634,4 +638,31 @@ TEST(RunEndToEnd, AnErrorAfterTheStartIsInTheSummary) {
   const std::string summary = slurp(dir / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"error\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"steps_completed\": 2"), std::string::npos) << summary;
+}
+
+// An amount that would move a vertex to a non-finite position is refused before any step,
+// as bad usage: a stretch by 1e-20 (its factor rounds to 0 at the last step), by 1e308
+// (the long axis overflows), a twist or bend by 1e308 degrees (the angle overflows).
+// Without the check the first two reached the predicates' "non-finite coordinate" (exit
+// 3, a bug) and the others ran steps of inverted garbage.
+TEST(RunEndToEnd3D, AmountThatLeavesTheDoublesIsAUsageError) {
+  const fs::path dir = scratch("non_finite_amount");
+  const std::string bar = box_file(dir, 0.5);
+  for (const auto& [deform, amount] : {std::pair<std::string, double>{"stretch", 1e-20},
+                                       {"stretch", 1e308},
+                                       {"twist", 1.7e308},
+                                       {"bend", 1.7e308}}) {
+    RunOptions o;
+    o.mesh = bar;
+    o.deform = deform;
+    o.amount = amount;
+    o.steps = 2;
+    o.quiet = true;
+    o.frames = "none";
+    o.out = (dir / "out").string();
+    EXPECT_EQ(cmd_run(o), 2) << deform << " " << amount;
+    EXPECT_FALSE(fs::exists(dir / "out" / "stats.csv")) << deform << " " << amount;
+    o.amount = deform == "stretch" ? 1e-6 : 1e6;  // extreme, but finite everywhere
+    EXPECT_NO_THROW(Deformation<3>(deform, *o.amount, to_mesh<3>(io::read_mesh(bar))));
+  }
 }
