@@ -47,10 +47,14 @@ void put_double(std::string& out, double x) {
   out += io::format_double(x);
 }
 // A position as the page draws it: WebGL draws in single precision, so the nearest float
-// (shortest form) is all the page can use, and half as long as the double.
+// (shortest form) is all the page can use, and half as long as the double. Beyond the
+// float range (a trace may move a vertex to 1e308) it is the largest float of that sign:
+// the page cannot draw there anyway, JSON has no infinity, and converting such a double
+// to float is undefined behaviour.
 void put_coordinate(std::string& out, double x) {
+  constexpr double kMax = std::numeric_limits<float>::max();
   char b[32];
-  out.append(b, std::to_chars(b, b + sizeof b, static_cast<float>(x)).ptr);
+  out.append(b, std::to_chars(b, b + sizeof b, static_cast<float>(std::clamp(x, -kMax, kMax))).ptr);
 }
 // An element value, for colours and the page's text: 4 significant digits (the page
 // shows no more; a page of a 100k-tet mesh is a third smaller than with round-trip

@@ -165,6 +165,23 @@ TEST(ViewPage, DataDescribesEveryJudgedLine) {
   EXPECT_EQ(d["summary"]["valid"], false);
 }
 
+// A deformation may move a vertex beyond the float range the page draws in: its data is
+// still JSON (no "inf"), the position the largest float of its sign.
+TEST(ViewPage, PositionsBeyondTheFloatRangeStayJson) {
+  if (!viewer_page::available()) GTEST_SKIP() << "built with -DREVMESH_VIEWER=OFF";
+  const io::RawMesh raw = to_raw(two_squares(), true);
+  std::istringstream in(
+      R"({"op":"deform","remove":[],"add":[],"moved":[{"id":5,"world":[1e300,-1e300],"material":[2,1]}]})"
+      "\n");
+  const ViewPage page = make_view(raw, in, {}, "m.vtu", "t.jsonl");
+  const nlohmann::json d = page_data(page.html);  // (parsing fails on "inf")
+  const auto& moved = d["lines"][0]["moved"];
+  ASSERT_EQ(moved.size(), 5u) << moved;  // id, world x y, material x y
+  // (Written as the shortest form of the float, read back here as a double.)
+  EXPECT_EQ(static_cast<float>(moved[1].get<double>()), std::numeric_limits<float>::max());
+  EXPECT_EQ(static_cast<float>(moved[2].get<double>()), -std::numeric_limits<float>::max());
+}
+
 TEST(ViewPage, DataCannotCloseItsScriptElement) {
   if (!viewer_page::available()) GTEST_SKIP() << "built with -DREVMESH_VIEWER=OFF";
   const io::RawMesh raw = to_raw(two_squares(), true);
