@@ -21,10 +21,11 @@ using EId = std::int32_t;
 /// "No vertex / no element": a missing neighbour, a free slot, an unused entry.
 inline constexpr std::int32_t kNone = -1;
 
-/// The largest mesh a Mesh holds. Its vertex and element ids are 32-bit ints, and its
+/// The most vertices a Mesh holds. Its vertex and element ids are 32-bit ints, and its
 /// incidence lists keep D + 1 ids per element in one pool of at most 2^32 - 1 ids
 /// (reference/mesh/incidence.hpp): 1,431,655,765 triangles or 1,073,741,823 tetrahedra.
 inline constexpr std::int64_t kMaxVertices = INT32_MAX;
+/// The most elements a Mesh of dimension dim (2 or 3) holds (see kMaxVertices).
 inline constexpr std::int64_t max_elements(int dim) {
   return std::min<std::int64_t>(INT32_MAX, std::int64_t{0xffffffff} / (dim + 1));
 }
