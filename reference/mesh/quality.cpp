@@ -18,6 +18,52 @@ double squared_distance(const double* a, const double* b) {
   return s;
 }
 
+// Every measure here is invariant under scaling (the energy against the regular simplex
+// or against the rest element scaled with it, the quality measures, the angles), but in
+// doubles their products reach the sixth power of an edge length, which leaves the range
+// of doubles (or loses digits to subnormals) for edges outside about 1e-50 to 1e50. Such
+// an element is measured again after an exact change of scale: its edge vectors times the
+// power of two that brings their largest component into [1, 2). An element of ordinary
+// size never takes that path, so its value keeps its bits. The test is in two parts, the
+// cheap one first (the measures are on the remesher's hot path): a determinant within
+// ordinary_det() needs no look at the edges; otherwise the element is rescaled unless its
+// largest edge component is ordinary (a sliver of ordinary size, measured as it is).
+constexpr double kSmallestScale = 0x1p-150, kLargestScale = 0x1p150;
+// Whether m, the largest |component| of an element's edge vectors, is an ordinary size:
+// between the bounds, or 0, inf or NaN (degenerate or broken: measured as it is).
+bool ordinary_scale(double m) {
+  return (m >= kSmallestScale && m <= kLargestScale) || !(m > 0) || !std::isfinite(m);
+}
+// Whether the determinant of D edge vectors is that of an element of ordinary size with
+// no doubt: within the D-th powers of the bounds.
+template <int D>
+bool ordinary_det(double det) {
+  constexpr double lo = D == 2 ? 0x1p-300 : 0x1p-450, hi = D == 2 ? 0x1p300 : 0x1p450;
+  const double a = std::abs(det);
+  return a >= lo && a <= hi;
+}
+// The power of two that brings m into [1, 2).
+double unit_scale(double m) {
+  return std::ldexp(1.0, -std::ilogb(m));
+}
+// The largest |component| of q - p over the points q of ps.
+template <int D, std::size_t N>
+double largest_offset(const double* p, const std::array<const double*, N>& ps) {
+  double m = 0;
+  for (const double* q : ps)
+    for (int k = 0; k < D; ++k) m = std::max(m, std::abs(q[k] - p[k]));
+  return m;
+}
+// The points (p_i - p_0) s, for the measures that take points: their value at the new
+// scale, with p_0 at the origin.
+template <int D, std::size_t N>
+std::array<std::array<double, D>, N> rescaled(const std::array<const double*, N>& p, double s) {
+  std::array<std::array<double, D>, N> q;
+  for (std::size_t i = 0; i < N; ++i)
+    for (int k = 0; k < D; ++k) q[i][k] = (p[i][k] - p[0][k]) * s;
+  return q;
+}
+
 // Columns p[i] - p[0]: the Jacobian of the map from the unit simplex to the element.
 template <int D>
 Eigen::Matrix<double, D, D> edge_matrix(const double* const* p) {
@@ -59,7 +105,14 @@ double symmetric_dirichlet(const Eigen::Matrix<double, D, D>& J, DirichletForm f
 }  // namespace
 
 double triangle_quality(const double* a, const double* b, const double* c) {
-  const double area = 0.5 * pred::orient2d_double(a, b, c);
+  const double det = pred::orient2d_double(a, b, c);
+  if (const std::array<const double*, 3> p = {a, b, c}; !ordinary_det<2>(det)) {
+    if (const double m = largest_offset<2>(a, p); !ordinary_scale(m)) {
+      const auto q = rescaled<2>(p, unit_scale(m));
+      return triangle_quality(q[0].data(), q[1].data(), q[2].data());
+    }
+  }
+  const double area = 0.5 * det;
   const double l2 =
       squared_distance<2>(a, b) + squared_distance<2>(b, c) + squared_distance<2>(c, a);
   if (!(l2 > 0)) return 0.0;
@@ -68,8 +121,15 @@ double triangle_quality(const double* a, const double* b, const double* c) {
 
 double tet_quality(const double* a, const double* b, const double* c, const double* d,
                    TetHarmonic h) {
+  const double det = pred::orient3d_double(a, b, c, d);
+  if (const std::array<const double*, 4> corners = {a, b, c, d}; !ordinary_det<3>(det)) {
+    if (const double m = largest_offset<3>(a, corners); !ordinary_scale(m)) {
+      const auto q = rescaled<3>(corners, unit_scale(m));
+      return tet_quality(q[0].data(), q[1].data(), q[2].data(), q[3].data(), h);
+    }
+  }
   const double* p[4] = {a, b, c, d};
-  const double volume = pred::orient3d_double(a, b, c, d) / 6.0;
+  const double volume = det / 6.0;
   double sum_l2 = 0, sum_inv_l2 = 0, sum_inv_l = 0;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
@@ -88,8 +148,15 @@ double tet_quality(const double* a, const double* b, const double* c, const doub
 template <int D>
 double dirichlet_energy(const double* const* element, const double* const* reference,
                         DirichletForm form) {
-  const auto E = edge_matrix<D>(element);
-  const auto R = edge_matrix<D>(reference);
+  auto E = edge_matrix<D>(element);
+  auto R = edge_matrix<D>(reference);
+  // J = E R^-1 is the same with both scaled alike; the rest element sets the scale.
+  if (!ordinary_det<D>(R.determinant()))
+    if (const double m = R.cwiseAbs().maxCoeff(); !ordinary_scale(m)) {
+      const double s = unit_scale(m);
+      E *= s;
+      R *= s;
+    }
   if (!(R.determinant() > 0)) return std::numeric_limits<double>::infinity();
   return symmetric_dirichlet<D>(E * R.inverse(), form);
 }
@@ -102,8 +169,13 @@ double dirichlet_energy(const double* const* element, const double* const* refer
 // energy is evaluated several times per candidate element, so this is on the hot path.
 template <int D>
 double dirichlet_energy_regular(const double* const* element, DirichletForm form) {
-  const auto E = edge_matrix<D>(element);
-  const double det = E.determinant();
+  auto E = edge_matrix<D>(element);
+  double det = E.determinant();
+  if (!ordinary_det<D>(det))
+    if (const double m = E.cwiseAbs().maxCoeff(); !ordinary_scale(m)) {
+      E *= unit_scale(m);
+      det = E.determinant();
+    }
   if (!(det > 0)) return std::numeric_limits<double>::infinity();
   static const Eigen::Matrix<double, D, D> R1 = regular_edge_matrix<D>();
   static const Eigen::Matrix<double, D, D> R1_inverse = R1.inverse();
@@ -129,6 +201,11 @@ template double dirichlet_energy_regular<2>(const double* const*, DirichletForm)
 template double dirichlet_energy_regular<3>(const double* const*, DirichletForm);
 
 double min_angle_degrees(const double* a, const double* b, const double* c) {
+  const std::array<const double*, 3> corners = {a, b, c};
+  if (const double m = largest_offset<2>(a, corners); !ordinary_scale(m)) {
+    const auto q = rescaled<2>(corners, unit_scale(m));
+    return min_angle_degrees(q[0].data(), q[1].data(), q[2].data());
+  }
   const double* p[3] = {a, b, c};
   double best = 180.0;
   for (int i = 0; i < 3; ++i) {
@@ -143,6 +220,11 @@ double min_angle_degrees(const double* a, const double* b, const double* c) {
 }
 
 double min_dihedral_degrees(const double* a, const double* b, const double* c, const double* d) {
+  if (const double m = largest_offset<3>(a, std::array<const double*, 4>{a, b, c, d});
+      !ordinary_scale(m)) {
+    const auto q = rescaled<3>(std::array<const double*, 4>{a, b, c, d}, unit_scale(m));
+    return min_dihedral_degrees(q[0].data(), q[1].data(), q[2].data(), q[3].data());
+  }
   const Eigen::Vector3d p[4] = {Eigen::Vector3d(a), Eigen::Vector3d(b), Eigen::Vector3d(c),
                                 Eigen::Vector3d(d)};
   // Normal of the face opposite vertex k, pointing away from vertex k.

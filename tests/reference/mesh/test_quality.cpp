@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
 
 #include "fixtures.hpp"
 #include "reference/mesh/quality.hpp"
@@ -131,4 +132,58 @@ TEST(Quality, ValueOfPositiveIsValueOf) {
       EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << measure.name() << " z = " << z;
     }
   }
+}
+
+// Every measure is invariant under scaling; in doubles they are kept so for edges far
+// outside the ordinary range too (about 1e-50 to 1e50 before: beyond, the energies read
+// +inf, the quality 0 and the angles nonsense). A random element, its coordinates
+// multiples of 2^-20 in [-1, 1] so that every scale 2^k below is exact, measured at
+// scales from 2^-960 to 2^960: within 1e-12 of its value at scale 1, and at two scales
+// that both take the rescaled path, the same bits.
+TEST(Quality, MeasuresDoNotDependOnTheScale) {
+  std::mt19937_64 rng(20261224);
+  auto coordinate = [&] {
+    return static_cast<double>(static_cast<int>(rng() % 2097153) - 1048576) * 0x1p-20;
+  };
+  const int scales[] = {-960, -700, -400, -200, -151, -100, -20, 0,
+                        20,   100,  151,  200,  400,  700,  960};
+  int measured = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    double p0[4][3], rest0[4][3];
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 3; ++k) p0[i][k] = coordinate(), rest0[i][k] = coordinate();
+    // A decent positive tet, whose first three corners' x and y are a decent positive
+    // triangle (the 2D measures read them).
+    if (!(tet_quality(p0[0], p0[1], p0[2], p0[3]) > 0.05) ||
+        !(triangle_quality(p0[0], p0[1], p0[2]) > 0.05))
+      continue;
+    const double* r0[4] = {rest0[0], rest0[1], rest0[2], rest0[3]};
+    if (!(tet_quality(r0[0], r0[1], r0[2], r0[3]) > 0.05)) continue;
+    auto measures = [&](int e) {
+      double p[4][3], r[4][3];
+      for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 3; ++k)
+          p[i][k] = std::ldexp(p0[i][k], e), r[i][k] = std::ldexp(rest0[i][k], e);
+      const double* t[4] = {p[0], p[1], p[2], p[3]};
+      const double* rt[4] = {r[0], r[1], r[2], r[3]};
+      return std::array<double, 7>{
+          tet_quality(p[0], p[1], p[2], p[3]), dirichlet_energy_regular<3>(t),
+          dirichlet_energy<3>(t, rt),          min_dihedral_degrees(p[0], p[1], p[2], p[3]),
+          triangle_quality(p[0], p[1], p[2]),  dirichlet_energy_regular<2>(t),
+          min_angle_degrees(p[0], p[1], p[2])};
+    };
+    const auto at_one = measures(0);
+    ++measured;
+    for (int e : scales) {
+      const auto v = measures(e);
+      for (std::size_t j = 0; j < v.size(); ++j) {
+        ASSERT_TRUE(std::isfinite(v[j])) << "measure " << j << " at 2^" << e;
+        EXPECT_NEAR(v[j], at_one[j], 1e-12 * std::max(1.0, std::abs(at_one[j])))
+            << "measure " << j << " at 2^" << e;
+      }
+    }
+    EXPECT_EQ(measures(-700), measures(700));
+    EXPECT_EQ(measures(-960), measures(400));
+  }
+  EXPECT_GE(measured, 100);
 }
