@@ -17,6 +17,9 @@ int cells_along(double size, double h) {
     throw std::invalid_argument("size and h must be positive and finite");
   const double n = std::round(size / h);
   if (n > 1e6) throw std::invalid_argument("too many cells: size / h exceeds 1e6");
+  // The coordinates are size * i / n, i up to n: size * n must be a double.
+  if (!std::isfinite(size * std::max(1.0, n)))
+    throw std::invalid_argument("size too large: its coordinates would overflow");
   return std::max(1, static_cast<int>(n));
 }
 

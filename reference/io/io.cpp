@@ -357,6 +357,10 @@ namespace detail {
 
 AtomicFile::AtomicFile(const std::string& path)
     : path_(path), tmp_(path + ".tmp." + std::to_string(static_cast<long>(::getpid()))) {
+  // A directory in the way would only show at the rename, after all the writing (a run's
+  // --trace naming its own --out directory: the whole run, then the error).
+  if (struct stat st; ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw IoError(path_ + ": cannot write: it is a directory");
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd_ < 0) fail("create", errno);
   // The writers drain at kChunk and append far less than a sixteenth of it at a time:

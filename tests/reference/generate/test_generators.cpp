@@ -66,8 +66,9 @@ TEST(Generators, SameSpecSameMesh) {
 
 // `revmesh generate`'s bars and rectangles: a mesh too large for a Mesh's 32-bit ids is
 // refused before anything is built (the vertex numbering would overflow), with the count
-// in the message; the largest sizes below the limits are not refused by that rule.
-TEST(Generators, StructuredMeshTooLargeForTheIdsIsRefused) {
+// in the message, and so is a size whose coordinates would overflow; a mesh well inside
+// the limits is built.
+TEST(Generators, StructuredMeshTooLargeIsRefused) {
   BoxOptions box;
   box.h = 0.001;  // 1,000 x 1,000 x 3,000 cells: 18 billion tets
   try {
@@ -82,6 +83,10 @@ TEST(Generators, StructuredMeshTooLargeForTheIdsIsRefused) {
   rect.size = {1.0, 1.0};
   rect.h = 1.0 / 30000;  // 1.8 billion triangles
   EXPECT_THROW(generate_rect(rect), std::invalid_argument);
+  // A size whose coordinates (size * i / n) would overflow: refused, not built with inf.
+  box.size = {1.7e308, 1.0, 1.0};
+  box.h = 0.5e308;
+  EXPECT_THROW(generate_box(box), std::invalid_argument);
   // One well inside the limits is built.
   box.size = {1.0, 1.0, 1.0};
   box.h = 1.0 / 32;

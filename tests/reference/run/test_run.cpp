@@ -371,6 +371,11 @@ TEST(RunEndToEnd, BadUsageIsExitTwoWithoutOutput) {
   EXPECT_EQ(cmd_run(o), 2);
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "stats.csv"));
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "summary.json"));
+  // So does a trace that names a directory (here the run's own): it used to show only at
+  // the end, when the finished trace could not be renamed onto it.
+  o.trace = o.out;
+  EXPECT_EQ(cmd_run(o), 2);
+  EXPECT_FALSE(fs::exists(fs::path(o.out) / "stats.csv"));
 }
 
 // Step recovery: the built-in bar twisted 180° in 90 steps has a step that ends with an
