@@ -99,6 +99,17 @@ std::string number(double x) {
   return io::format_double(x);
 }
 
+// Why the input mesh is refused, in one line: its first kind of violation, and how many
+// more kinds `revmesh check` would list.
+std::string invalid_input(const std::string& mesh, const CheckReport& r) {
+  const std::string all = r.summary();
+  std::string line = all.substr(0, all.find('\n'));
+  if (const std::size_t more = r.counts.size() - 1; more > 0)
+    line += " (and " + std::to_string(more) + " more kind" + (more > 1 ? "s" : "") +
+            " of violation: revmesh check " + mesh + ")";
+  return mesh + ": input mesh is not valid: " + line;
+}
+
 template <int D>
 class Driver {
  public:
@@ -468,7 +479,7 @@ RunOutcome Driver<D>::run() {
   CheckOptions copt;
   const CheckReport input_report = check_mesh(m_, copt);
   if (!input_report.ok()) {
-    print_error(o_.mesh + ": input mesh is not valid: " + input_report.summary());
+    print_error(invalid_input(o_.mesh, input_report));
     out.exit_code = kExitInvalid;
     return out;
   }
@@ -626,7 +637,7 @@ RunOutcome Driver<D>::run_steps(RunOutcome out, Clock::time_point t_start) {
 template <int D>
 std::string Driver<D>::begin_session() {
   const CheckReport input_report = check_mesh(m_, CheckOptions{});
-  if (!input_report.ok()) return o_.mesh + ": input mesh is not valid: " + input_report.summary();
+  if (!input_report.ok()) return invalid_input(o_.mesh, input_report);
   material_measure_ = total_measure(m_, Space::material);
   step_marks_.assign(1, m_.mark());
   return "";

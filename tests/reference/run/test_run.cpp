@@ -671,3 +671,28 @@ TEST(RunEndToEnd3D, AmountThatLeavesTheDoublesIsAUsageError) {
     EXPECT_NO_THROW(Deformation<3>(deform, *o.amount, to_mesh<3>(io::read_mesh(bar))));
   }
 }
+
+// An invalid input is refused with one line (exit 1), however many kinds of violation it
+// has: the first, and how many more `revmesh check` lists. Two copies of one tet have
+// three kinds (a facet in two elements of the same orientation, and stars that cover
+// their neighbourhoods twice in each space).
+TEST(RunEndToEnd3D, InvalidInputIsOneLine) {
+  const fs::path dir = scratch("invalid_input");
+  io::RawMesh raw;
+  raw.dim = 3;
+  raw.world = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  raw.cells = {0, 1, 2, 3, 0, 1, 2, 3};
+  io::write_mesh((dir / "twice.vtu").string(), raw);
+  RunOptions o;
+  o.mesh = (dir / "twice.vtu").string();
+  o.out = (dir / "out").string();
+  o.quiet = true;
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(cmd_run(o), 1);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_EQ(err.rfind("revmesh: error: " + o.mesh + ": input mesh is not valid: I3 ", 0), 0u)
+      << err;
+  EXPECT_NE(err.find(" more kinds of violation: revmesh check " + o.mesh + ")"), std::string::npos)
+      << err;
+}
