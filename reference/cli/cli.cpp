@@ -3,12 +3,30 @@
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
+#include <charconv>
+#include <cstdint>
 #include <iostream>
+#include <string>
 
 #include "reference/cli/commands.hpp"
 #include "reference/cli/view.hpp"
 #include "reference/replay/replay.hpp"
 #include "reference/run/run.hpp"
+
+namespace {
+// A 64-bit unsigned integer in decimal, nothing else: CLI11 reads "-1" and anything past
+// 2^64 - 1 as 2^64 - 1 without a word, so two different seeds would be recorded as one.
+const CLI::Validator kUint64(
+    [](std::string& text) -> std::string {
+      std::uint64_t value = 0;
+      const char* end = text.data() + text.size();
+      const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+      if (text.empty() || ec != std::errc() || ptr != end)
+        return "takes an integer from 0 to 18446744073709551615, not '" + text + "'";
+      return "";
+    },
+    "UINT64");
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace revmesh;
@@ -112,7 +130,8 @@ int main(int argc, char** argv) {
   r->add_flag("--view", run.view,
               "also write DIR/view.html, the trace viewer of the run (trace: --trace, else "
               "DIR/trace.jsonl)");
-  r->add_option("--seed", run.seed, "recorded in summary.json; the passes draw no random numbers");
+  r->add_option("--seed", run.seed, "recorded in summary.json; the passes draw no random numbers")
+      ->check(kUint64);
   r->add_option("--frames", run.frames, "all (default), none, or every K-th step");
   r->add_option("--format", run.format,
                 "file format of the frames and the final mesh: vtu (default), msh (gmsh 4.1) "

@@ -298,3 +298,20 @@ TEST(ViewCli, RunWritesTheViewOfItsOwnTrace) {
             0);
   EXPECT_FALSE(fs::exists(dir / "out2" / "view.html"));
 }
+
+// (The command line's own parsing.) A seed is a 64-bit unsigned integer: "-1" and values
+// past 2^64 - 1 are bad usage, one line, exit 2 (CLI11 alone read both as 2^64 - 1).
+TEST(Cli, SeedOutOfRangeIsBadUsage) {
+  const fs::path dir = scratch("seed");
+  const std::string run =
+      "run --mesh builtin:rect --steps 1 --frames none --quiet --out " + (dir / "out").string();
+  std::string text;
+  for (const char* seed : {"-1", "18446744073709551616", "1e3", "+5"}) {
+    EXPECT_EQ(revmesh_cli(run + " --seed " + seed, text), 2) << seed;
+    EXPECT_EQ(text.rfind("revmesh: error: --seed: takes an integer from 0 to ", 0), 0u) << text;
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  }
+  EXPECT_EQ(revmesh_cli(run + " --seed 18446744073709551615", text), 0) << text;
+  EXPECT_NE(slurp(dir / "out" / "summary.json").find("\"seed\": 18446744073709551615"),
+            std::string::npos);
+}
