@@ -153,8 +153,6 @@ class Incidence {
   }
 
  private:
-  // The pool's largest size in ids: every offset and every list's end fit in 32 bits.
-  static constexpr std::size_t kMaxPool = 0xffffffffu;
   struct List {
     std::uint32_t offset = 0;  // where its room starts in the pool
     std::uint32_t size = 0;    // ids in it
@@ -188,7 +186,7 @@ class Incidence {
     if (n <= capacity_) return;
     // The lists' offsets are 32-bit (12 bytes per vertex, not 24): a pool beyond them
     // would wrap around silently. About a billion tets; refused before anything changes.
-    if (n > kMaxPool)
+    if (n > static_cast<std::size_t>(kMaxIncidences))
       throw std::length_error("mesh too large: more than 2^32 - 1 vertex-element incidences");
     const std::size_t cap = std::max(n, capacity_ + capacity_ / 2 + 64);
     void* p = std::realloc(pool_, cap * sizeof(EId));

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "predicates/predicates.hpp"
 
@@ -46,18 +47,17 @@ bool ordinary_det(double det) {
 double unit_scale(double m) {
   return std::ldexp(1.0, -std::ilogb(m));
 }
-// The largest |component| of q - p over the points q of ps.
+// The corners p of an element rescaled, if its edges are far outside the ordinary range:
+// (p_i - p_0) times the power of two that brings the largest |component| of those edge
+// vectors into [1, 2), p_0 at the origin; nothing for an element of ordinary size.
 template <int D, std::size_t N>
-double largest_offset(const double* p, const std::array<const double*, N>& ps) {
+std::optional<std::array<std::array<double, D>, N>> rescaled_if_extreme(
+    const std::array<const double*, N>& p) {
   double m = 0;
-  for (const double* q : ps)
-    for (int k = 0; k < D; ++k) m = std::max(m, std::abs(q[k] - p[k]));
-  return m;
-}
-// The points (p_i - p_0) s, for the measures that take points: their value at the new
-// scale, with p_0 at the origin.
-template <int D, std::size_t N>
-std::array<std::array<double, D>, N> rescaled(const std::array<const double*, N>& p, double s) {
+  for (const double* q : p)
+    for (int k = 0; k < D; ++k) m = std::max(m, std::abs(q[k] - p[0][k]));
+  if (ordinary_scale(m)) return std::nullopt;
+  const double s = unit_scale(m);
   std::array<std::array<double, D>, N> q;
   for (std::size_t i = 0; i < N; ++i)
     for (int k = 0; k < D; ++k) q[i][k] = (p[i][k] - p[0][k]) * s;
@@ -106,12 +106,9 @@ double symmetric_dirichlet(const Eigen::Matrix<double, D, D>& J, DirichletForm f
 
 double triangle_quality(const double* a, const double* b, const double* c) {
   const double det = pred::orient2d_double(a, b, c);
-  if (const std::array<const double*, 3> p = {a, b, c}; !ordinary_det<2>(det)) {
-    if (const double m = largest_offset<2>(a, p); !ordinary_scale(m)) {
-      const auto q = rescaled<2>(p, unit_scale(m));
-      return triangle_quality(q[0].data(), q[1].data(), q[2].data());
-    }
-  }
+  if (!ordinary_det<2>(det))
+    if (const auto q = rescaled_if_extreme<2>(std::array<const double*, 3>{a, b, c}))
+      return triangle_quality((*q)[0].data(), (*q)[1].data(), (*q)[2].data());
   const double area = 0.5 * det;
   const double l2 =
       squared_distance<2>(a, b) + squared_distance<2>(b, c) + squared_distance<2>(c, a);
@@ -122,12 +119,9 @@ double triangle_quality(const double* a, const double* b, const double* c) {
 double tet_quality(const double* a, const double* b, const double* c, const double* d,
                    TetHarmonic h) {
   const double det = pred::orient3d_double(a, b, c, d);
-  if (const std::array<const double*, 4> corners = {a, b, c, d}; !ordinary_det<3>(det)) {
-    if (const double m = largest_offset<3>(a, corners); !ordinary_scale(m)) {
-      const auto q = rescaled<3>(corners, unit_scale(m));
-      return tet_quality(q[0].data(), q[1].data(), q[2].data(), q[3].data(), h);
-    }
-  }
+  if (!ordinary_det<3>(det))
+    if (const auto q = rescaled_if_extreme<3>(std::array<const double*, 4>{a, b, c, d}))
+      return tet_quality((*q)[0].data(), (*q)[1].data(), (*q)[2].data(), (*q)[3].data(), h);
   const double* p[4] = {a, b, c, d};
   const double volume = det / 6.0;
   double sum_l2 = 0, sum_inv_l2 = 0, sum_inv_l = 0;
@@ -151,13 +145,15 @@ double dirichlet_energy(const double* const* element, const double* const* refer
   auto E = edge_matrix<D>(element);
   auto R = edge_matrix<D>(reference);
   // J = E R^-1 is the same with both scaled alike; the rest element sets the scale.
-  if (!ordinary_det<D>(R.determinant()))
+  double rest_det = R.determinant();
+  if (!ordinary_det<D>(rest_det))
     if (const double m = R.cwiseAbs().maxCoeff(); !ordinary_scale(m)) {
       const double s = unit_scale(m);
       E *= s;
       R *= s;
+      rest_det = R.determinant();
     }
-  if (!(R.determinant() > 0)) return std::numeric_limits<double>::infinity();
+  if (!(rest_det > 0)) return std::numeric_limits<double>::infinity();
   return symmetric_dirichlet<D>(E * R.inverse(), form);
 }
 
@@ -201,11 +197,8 @@ template double dirichlet_energy_regular<2>(const double* const*, DirichletForm)
 template double dirichlet_energy_regular<3>(const double* const*, DirichletForm);
 
 double min_angle_degrees(const double* a, const double* b, const double* c) {
-  const std::array<const double*, 3> corners = {a, b, c};
-  if (const double m = largest_offset<2>(a, corners); !ordinary_scale(m)) {
-    const auto q = rescaled<2>(corners, unit_scale(m));
-    return min_angle_degrees(q[0].data(), q[1].data(), q[2].data());
-  }
+  if (const auto q = rescaled_if_extreme<2>(std::array<const double*, 3>{a, b, c}))
+    return min_angle_degrees((*q)[0].data(), (*q)[1].data(), (*q)[2].data());
   const double* p[3] = {a, b, c};
   double best = 180.0;
   for (int i = 0; i < 3; ++i) {
@@ -220,11 +213,8 @@ double min_angle_degrees(const double* a, const double* b, const double* c) {
 }
 
 double min_dihedral_degrees(const double* a, const double* b, const double* c, const double* d) {
-  if (const double m = largest_offset<3>(a, std::array<const double*, 4>{a, b, c, d});
-      !ordinary_scale(m)) {
-    const auto q = rescaled<3>(std::array<const double*, 4>{a, b, c, d}, unit_scale(m));
-    return min_dihedral_degrees(q[0].data(), q[1].data(), q[2].data(), q[3].data());
-  }
+  if (const auto q = rescaled_if_extreme<3>(std::array<const double*, 4>{a, b, c, d}))
+    return min_dihedral_degrees((*q)[0].data(), (*q)[1].data(), (*q)[2].data(), (*q)[3].data());
   const Eigen::Vector3d p[4] = {Eigen::Vector3d(a), Eigen::Vector3d(b), Eigen::Vector3d(c),
                                 Eigen::Vector3d(d)};
   // Normal of the face opposite vertex k, pointing away from vertex k.

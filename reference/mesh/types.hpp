@@ -21,13 +21,16 @@ using EId = std::int32_t;
 /// "No vertex / no element": a missing neighbour, a free slot, an unused entry.
 inline constexpr std::int32_t kNone = -1;
 
+/// The most vertex-element incidences a Mesh holds: its incidence lists share one pool
+/// with 32-bit offsets (reference/mesh/incidence.hpp).
+inline constexpr std::int64_t kMaxIncidences = 0xffffffff;
 /// The most vertices a Mesh holds. Its vertex and element ids are 32-bit ints, and its
-/// incidence lists keep D + 1 ids per element in one pool of at most 2^32 - 1 ids
-/// (reference/mesh/incidence.hpp): 1,431,655,765 triangles or 1,073,741,823 tetrahedra.
+/// incidence lists keep D + 1 ids per element, at most kMaxIncidences in all:
+/// 1,431,655,765 triangles or 1,073,741,823 tetrahedra.
 inline constexpr std::int64_t kMaxVertices = INT32_MAX;
 /// The most elements a Mesh of dimension dim (2 or 3) holds (see kMaxVertices).
 inline constexpr std::int64_t max_elements(int dim) {
-  return std::min<std::int64_t>(INT32_MAX, std::int64_t{0xffffffff} / (dim + 1));
+  return std::min<std::int64_t>(INT32_MAX, kMaxIncidences / (dim + 1));
 }
 /// Why a mesh of dimension dim (2 or 3) with this many vertices and elements does not fit
 /// in a Mesh, in one line; "" if it fits.
